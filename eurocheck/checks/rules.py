@@ -1,0 +1,242 @@
+"""Rule files: declarative limits, each with its standard, clause, source and confidence mark.
+
+A rule file is TOML:
+
+    [ruleset]
+    id = "EN1990-A2"
+    title = "..."
+    standard = "EN 1990:2002+A1:2005"
+
+    [[rules]]
+    id = "EN1990-A2.deck-acceleration.ballasted"
+    clause = "A2.4.4.2.1(4)P"
+    title = "Peak vertical deck acceleration, ballasted track"
+    quantity = "deck_acceleration_z"         # a name of checks.quantities.QUANTITIES
+    statistic = "max"                        # max | min over every train, speed and point
+    comparator = "<="                        # <= | < | >= | >
+    limit = "3.5 m/s^2"                      # a quantity, or
+    # limit_expression = "span / 600"        # an expression over named inputs (and tables)
+    applies_when = { track_type = "ballasted" }   # value or list of values per named input
+    requires = "max_mode_frequency >= max('30 Hz', 1.5 * n0, n3)"   # else NOT EVALUATED
+    requires_text = "..."                    # said when `requires` is not met
+    source = "..."
+    confidence = "seed"                      # seed | public | verify
+    [rules.tables.NAME]                      # optional chart kept as data, used as NAME(x)
+    x_unit = "m"
+    y_unit = ""
+    points = [[0, 800], [10, 800]]
+
+Loading checks every rule: known quantity, limit of the quantity's dimension, well-formed
+expressions over known names; any problem names the file and the rule.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pint
+
+from eurocheck.checks import expressions
+from eurocheck.checks.quantities import NAMED_INPUTS, QUANTITIES, probe_variables
+from eurocheck.units import ureg
+
+CONFIDENCE_MARKS = ("seed", "public", "verify")
+COMPARATORS = ("<=", "<", ">=", ">")
+STATISTICS = ("max", "min")
+
+_RULE_KEYS = {
+    "id", "clause", "title", "quantity", "statistic", "comparator", "limit", "limit_expression",
+    "applies_when", "requires", "requires_text", "source", "confidence", "note", "unit", "tables",
+}  # fmt: skip
+_RULESET_KEYS = {"id", "title", "standard", "edition", "note"}
+
+
+class RuleFileError(Exception):
+    """A rule file that cannot be used; the message names the file and the rule."""
+
+
+@dataclass(frozen=True)
+class Rule:
+    id: str
+    standard: str
+    clause: str
+    title: str
+    quantity: str
+    statistic: str
+    comparator: str
+    limit_text: str
+    limit: expressions.Expression
+    display_unit: str
+    applies_when: dict[str, tuple[str, ...]]
+    requires: expressions.Expression | None
+    requires_text: str
+    source: str
+    confidence: str
+    note: str
+    tables: dict[str, expressions.Table] = field(default_factory=dict)
+    ruleset: str = ""
+    file: str = ""
+
+
+@dataclass(frozen=True)
+class RuleSet:
+    id: str
+    title: str
+    standard: str
+    file: str
+    rules: tuple[Rule, ...]
+
+
+def load_rule_file(path: str | Path) -> RuleSet:
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError) as exc:
+        raise RuleFileError(f"{path}: cannot read the rule file ({exc})") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise RuleFileError(f"{path}: TOML syntax error: {exc}") from None
+    head = data.get("ruleset")
+    if not isinstance(head, dict):
+        raise RuleFileError(f"{path}: expected a [ruleset] table with id, title and standard")
+    unknown = set(head) - _RULESET_KEYS
+    missing = {"id", "title", "standard"} - set(head)
+    if unknown or missing:
+        raise RuleFileError(f"{path}: [ruleset] " + "; ".join(filter(None, [f"unknown keys {sorted(unknown)}" if unknown else "", f"missing keys {sorted(missing)}" if missing else ""])))
+    raw_rules = data.get("rules", [])
+    if not isinstance(raw_rules, list) or not raw_rules:
+        raise RuleFileError(f"{path}: expected at least one [[rules]] table")
+    extra = set(data) - {"ruleset", "rules"}
+    if extra:
+        raise RuleFileError(f"{path}: unknown top-level tables {sorted(extra)}; expected [ruleset] and [[rules]]")
+    rules, seen = [], set()
+    for index, raw in enumerate(raw_rules):
+        rule = _parse_rule(path, index, raw, head)
+        if rule.id in seen:
+            raise RuleFileError(f"{path}: rule {rule.id!r}: the id is used twice")
+        seen.add(rule.id)
+        rules.append(rule)
+    return RuleSet(head["id"], head["title"], head["standard"], str(path), tuple(rules))
+
+
+def _parse_rule(path: Path, index: int, raw: dict, head: dict) -> Rule:
+    name = raw.get("id", f"#{index + 1}") if isinstance(raw, dict) else f"#{index + 1}"
+
+    def fail(message: str) -> RuleFileError:
+        return RuleFileError(f"{path}: rule {name!r}: {message}")
+
+    if not isinstance(raw, dict):
+        raise fail("expected a table")
+    unknown = set(raw) - _RULE_KEYS
+    if unknown:
+        raise fail(f"unknown keys {sorted(unknown)}")
+    for key in ("id", "clause", "title", "quantity", "comparator", "source", "confidence"):
+        if not isinstance(raw.get(key), str) or not raw[key].strip():
+            raise fail(f"expected the text key '{key}'")
+    quantity = QUANTITIES.get(raw["quantity"])
+    if quantity is None:
+        raise fail(f"unknown quantity {raw['quantity']!r}; expected one of {', '.join(QUANTITIES)}")
+    statistic = raw.get("statistic", "max")
+    if statistic not in STATISTICS:
+        raise fail(f"statistic {statistic!r}; expected one of {', '.join(STATISTICS)}")
+    if raw["comparator"] not in COMPARATORS:
+        raise fail(f"comparator {raw['comparator']!r}; expected one of {', '.join(COMPARATORS)}")
+    if raw["confidence"] not in CONFIDENCE_MARKS:
+        raise fail(f"confidence {raw['confidence']!r}; expected one of {', '.join(CONFIDENCE_MARKS)}")
+    tables = {key: _parse_table(fail, key, value) for key, value in (raw.get("tables") or {}).items()}
+    if ("limit" in raw) == ("limit_expression" in raw):
+        raise fail("expected exactly one of 'limit' (a quantity) or 'limit_expression'")
+    try:
+        if "limit" in raw:
+            text = raw["limit"]
+            if not isinstance(text, str):
+                raise fail(f"limit {text!r} is not a quantity string such as '3.5 m/s^2'")
+            limit = expressions.parse(repr(text))
+        else:
+            text = raw["limit_expression"]
+            limit = expressions.parse(text)
+        _check_names(fail, limit, tables)
+        probe_tables = {k: (lambda x, t=t: ureg.Quantity(1.0, t.y_unit)) for k, t in tables.items()}
+        probe = limit.evaluate(probe_variables(), probe_tables)
+    except expressions.ExpressionError as exc:
+        raise fail(str(exc)) from None
+    except (pint.errors.DimensionalityError, pint.errors.UndefinedUnitError, TypeError) as exc:
+        raise fail(f"limit {text!r} cannot be evaluated: {exc}") from None
+    probe = probe if isinstance(probe, pint.Quantity) else ureg.Quantity(probe)
+    if probe.dimensionality != ureg.Quantity(1.0, quantity.unit).dimensionality:
+        raise fail(f"limit {text!r} has dimension {probe.dimensionality}, but {raw['quantity']} is in {quantity.unit}")
+    requires = None
+    if "requires" in raw:
+        try:
+            requires = expressions.parse(raw["requires"])
+            _check_names(fail, requires, tables)
+            outcome = requires.evaluate(probe_variables(), {})
+        except expressions.ExpressionError as exc:
+            raise fail(f"requires: {exc}") from None
+        except (pint.errors.DimensionalityError, TypeError) as exc:
+            raise fail(f"requires {raw['requires']!r} mixes dimensions: {exc}") from None
+        if not isinstance(outcome, bool):
+            raise fail(f"requires {raw['requires']!r} must be a comparison (true or false)")
+    applies = {}
+    for key, value in (raw.get("applies_when") or {}).items():
+        if key not in NAMED_INPUTS or NAMED_INPUTS[key].unit is not None:
+            texts = [n for n, v in NAMED_INPUTS.items() if v.unit is None]
+            raise fail(f"applies_when key {key!r}; expected one of {', '.join(texts)}")
+        values = value if isinstance(value, list) else [value]
+        if not values or not all(isinstance(v, str) for v in values):
+            raise fail(f"applies_when.{key} must be a text value or a list of them")
+        applies[key] = tuple(values)
+    display = raw.get("unit", quantity.display_unit)
+    try:
+        ureg.Quantity(1.0, quantity.unit).to(display)
+    except (pint.errors.DimensionalityError, pint.errors.UndefinedUnitError):
+        raise fail(f"unit {display!r} cannot show {raw['quantity']} (in {quantity.unit})") from None
+    return Rule(
+        id=raw["id"],
+        standard=head["standard"],
+        clause=raw["clause"],
+        title=raw["title"],
+        quantity=raw["quantity"],
+        statistic=statistic,
+        comparator=raw["comparator"],
+        limit_text=text,
+        limit=limit,
+        display_unit=display,
+        applies_when=applies,
+        requires=requires,
+        requires_text=raw.get("requires_text", raw.get("requires", "")),
+        source=raw["source"],
+        confidence=raw["confidence"],
+        note=raw.get("note", ""),
+        tables=tables,
+        ruleset=head["id"],
+        file=str(path),
+    )
+
+
+def _check_names(fail, expression: expressions.Expression, tables: dict) -> None:
+    unknown = expression.names - set(NAMED_INPUTS)
+    if unknown:
+        raise fail(f"unknown name(s) {', '.join(sorted(unknown))} in {expression.text!r}; known: {', '.join(NAMED_INPUTS)}")
+    calls = expression.calls - set(tables) - {"max", "min", "abs"}
+    if calls:
+        raise fail(f"unknown function(s) {', '.join(sorted(calls))} in {expression.text!r}")
+
+
+def _parse_table(fail, name: str, raw) -> expressions.Table:
+    if not isinstance(raw, dict) or set(raw) - {"x_unit", "y_unit", "points"} or "points" not in raw:
+        raise fail(f"table {name!r}: expected keys x_unit, y_unit and points")
+    try:
+        points = np.asarray(raw["points"], dtype=float)
+        ureg.Unit(raw.get("x_unit", "")), ureg.Unit(raw.get("y_unit", ""))
+    except (ValueError, TypeError, pint.errors.UndefinedUnitError) as exc:
+        raise fail(f"table {name!r}: {exc}") from None
+    if points.ndim != 2 or points.shape[1] != 2 or points.shape[0] < 2 or np.any(np.diff(points[:, 0]) <= 0):
+        raise fail(f"table {name!r}: points must be at least two [x, y] pairs with x increasing")
+    return expressions.Table(points[:, 0], points[:, 1], raw.get("x_unit", ""), raw.get("y_unit", ""))
+
+
+def load_rule_sets(paths: list[Path]) -> list[RuleSet]:
+    return [load_rule_file(p) for p in paths]

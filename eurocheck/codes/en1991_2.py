@@ -1,0 +1,147 @@
+"""EN 1991-2:2003 clauses: dynamic factors, damping, frequency limits, Load Model 71.
+
+Values as quoted in shared/domain/standards.md (marks [public] unless stated).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Load Model 71 (EN 1991-2:2003, 6.3.2, Figure 6.1): four 250 kN axles at 1.6 m and
+#: 80 kN/m on both sides, starting 0.8 m beyond the outer axles.
+LM71_AXLE_LOAD = 250e3  # [N]
+LM71_AXLE_SPACING = 1.6  # [m]
+LM71_AXLE_COUNT = 4
+LM71_DISTRIBUTED_LOAD = 80e3  # [N/m]
+LM71_CLEAR_DISTANCE = 0.8  # [m] from the outer axles to the distributed load
+
+#: Material names of Table 6.6 accepted in bridge.toml.
+MATERIALS = ("steel", "composite", "prestressed_concrete", "reinforced_concrete")
+
+
+def zeta_lower_bound(material: str, L: float) -> float:
+    """Lower-bound damping ratio zeta for dynamic analysis [%].
+
+    EN 1991-2:2003, 6.4.6.3.1, Table 6.6.
+
+    Args:
+        material (str): "steel", "composite", "prestressed_concrete" or "reinforced_concrete"
+            (filler beams take the reinforced concrete row).
+        L (float): span [m].
+    """
+    if material in ("steel", "composite"):
+        return 0.5 + 0.125 * (20.0 - L) if L < 20.0 else 0.5
+    if material == "prestressed_concrete":
+        return 1.0 + 0.07 * (20.0 - L) if L < 20.0 else 1.0
+    if material == "reinforced_concrete":
+        return 1.5 + 0.07 * (20.0 - L) if L < 20.0 else 1.5
+    raise ValueError(f"unknown material {material!r}; expected one of {', '.join(MATERIALS)}")
+
+
+def delta_zeta(L: float) -> float:
+    """Additional damping for vehicle-bridge interaction in moving-load analyses [%].
+
+    EN 1991-2:2003, 6.4.6.3.1(4), Equation (6.13) and Figure 6.15.
+
+    Zero for spans of 30 m and more.
+
+    Args:
+        L (float): span [m].
+    """
+    if L >= 30.0:
+        return 0.0
+    return (0.0187 * L - 0.00064 * L**2) / (1.0 - 0.0441 * L - 0.0044 * L**2 + 0.000255 * L**3)
+
+
+def Phi_2(L_Phi: float) -> float:
+    """Dynamic factor for carefully maintained track [-].
+
+    EN 1991-2:2003, 6.4.5.2(2), Equation (6.4).
+
+    Args:
+        L_Phi (float): determinant length [m].
+    """
+    return float(np.clip(1.44 / (np.sqrt(L_Phi) - 0.2) + 0.82, 1.0, 1.67))
+
+
+def Phi_3(L_Phi: float) -> float:
+    """Dynamic factor for track with standard maintenance [-].
+
+    EN 1991-2:2003, 6.4.5.2(3), Equation (6.5).
+
+    Args:
+        L_Phi (float): determinant length [m].
+    """
+    return float(np.clip(2.16 / (np.sqrt(L_Phi) - 0.2) + 0.73, 1.0, 2.0))
+
+
+def L_Phi_simply_supported(L: float) -> float:
+    """Determinant length of a simply supported main girder [m].
+
+    EN 1991-2:2003, 6.4.5.3, Table 6.2, case 5.1 (the span).
+
+    Args:
+        L (float): span [m].
+    """
+    return L
+
+
+def n0_upper_limit(L: float) -> float:
+    """Upper limit of the first natural frequency for the simplified method [Hz].
+
+    EN 1991-2:2003, 6.4.4, Figure 6.10, Equation (6.1).
+
+    Args:
+        L (float): span [m], 4 m <= L <= 100 m.
+    """
+    return 94.76 * L**-0.748
+
+
+def n0_lower_limit(L: float) -> float:
+    """Lower limit of the first natural frequency for the simplified method [Hz].
+
+    EN 1991-2:2003, 6.4.4, Figure 6.10, Equations (6.2) and (6.3).
+
+    Args:
+        L (float): span [m], 4 m <= L <= 100 m.
+    """
+    return 80.0 / L if L <= 20.0 else 23.58 * L**-0.592
+
+
+def n0_from_deflection(delta_0: float) -> float:
+    """First natural frequency of a simply supported span from its dead-load deflection [Hz].
+
+    EN 1991-2:2003, 6.4.4, estimate of n0 for simply supported spans [verify].
+
+    Args:
+        delta_0 (float): midspan deflection under permanent actions [mm].
+    """
+    return 17.75 / np.sqrt(delta_0)
+
+
+def acceleration_frequency_limit(n0: float, n3: float) -> float:
+    """Highest frequency to include for the deck-acceleration check [Hz].
+
+    EN 1990:2002+A1:2005, A2.4.4.2.1(4)P (greater of 30 Hz, 1.5 n0 and n3) [verify].
+
+    Args:
+        n0 (float): first natural bending frequency [Hz].
+        n3 (float): third natural bending frequency [Hz].
+    """
+    return max(30.0, 1.5 * n0, n3)
+
+
+def speed_min_default() -> float:
+    """Lowest speed of the series of speeds of interest [m/s].
+
+    EN 1991-2:2003, 6.4.6.2(1) (40 m/s) [verify].
+    """
+    return 40.0
+
+
+def speed_max_factor() -> float:
+    """Maximum design speed as a multiple of the maximum line speed at the site [-].
+
+    EN 1991-2:2003, 6.4.6.2(1) (1.2 x maximum line speed).
+    """
+    return 1.2

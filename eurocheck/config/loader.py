@@ -1,0 +1,305 @@
+"""Read bridge.toml into a resolved case in SI units, or raise InputError naming every mistake."""
+
+from __future__ import annotations
+
+import hashlib
+import tomllib
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pydantic
+
+from eurocheck.codes import en1991_2
+from eurocheck.config import schema
+from eurocheck.errors import InputError, Problem
+from eurocheck.trains.axles import AxleTrain
+from eurocheck.trains.hslm import HSLM_A_NAMES, hslm_a_train
+from eurocheck.units import format_quantity
+
+DEFAULT_SPEED_STEP = 5.0 / 3.6  # [m/s]
+
+
+@dataclass(frozen=True)
+class Setting:
+    """One resolved input for the report: key path, value as text, and where it came from."""
+
+    key: str
+    text: str
+    origin: str  # "input" or "default"
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class Case:
+    """Everything the analysis needs, in SI units, with the record of defaults applied."""
+
+    path: Path
+    sha256: str
+    project: schema.Project
+    span: float
+    mass_per_length: float
+    bending_stiffness: float | None
+    natural_frequency: float | None
+    material: str
+    damping_given: float | None
+    track_type: str
+    maintenance: str
+    max_speed: float
+    classification_factor: float
+    speed_min: float
+    speed_max: float
+    speed_step: float
+    resonance_refinement: bool
+    modes: int | None
+    output_points: tuple[float, ...]
+    trains: tuple[AxleTrain, ...]
+    settings: tuple[Setting, ...] = field(default_factory=tuple)
+
+    @property
+    def defaults_applied(self) -> list[Setting]:
+        return [s for s in self.settings if s.origin == "default"]
+
+    def speeds(self) -> np.ndarray:
+        """The series of speeds of interest [m/s], from speed_min to speed_max inclusive."""
+        count = int(np.floor((self.speed_max - self.speed_min) / self.speed_step + 1e-9))
+        grid = self.speed_min + self.speed_step * np.arange(count + 1)
+        if self.speed_max - grid[-1] > 1e-9:
+            grid = np.append(grid, self.speed_max)
+        return grid
+
+
+def load(path: str | Path) -> Case:
+    """Parse, validate and resolve one bridge.toml."""
+    path = Path(path)
+    name = str(path)
+    try:
+        raw_bytes = path.read_bytes()
+    except OSError as exc:
+        raise InputError([Problem(name, "", "a readable bridge.toml file", f"{exc.strerror or exc}")]) from None
+    try:
+        raw = tomllib.loads(raw_bytes.decode("utf-8"))
+    except UnicodeDecodeError as exc:
+        raise InputError([Problem(name, "", "a UTF-8 text file", f"undecodable bytes ({exc.reason} at byte {exc.start})")]) from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError([Problem(name, "", "valid TOML", f"a syntax error: {exc}")]) from None
+    try:
+        model = schema.BridgeInput.model_validate(raw)
+    except pydantic.ValidationError as exc:
+        raise InputError([_problem_from(name, err) for err in exc.errors()]) from None
+    return _resolve(path, hashlib.sha256(raw_bytes).hexdigest(), model, raw)
+
+
+def _resolve(path: Path, digest: str, model: schema.BridgeInput, raw: dict) -> Case:
+    name = str(path)
+    problems: list[Problem] = []
+    settings: list[Setting] = []
+    b, line, an, tr = model.bridge, model.line, model.analysis, model.trains
+
+    def given(section: str, key: str) -> bool:
+        return key in raw.get(section, {})
+
+    def record(key: str, text: str, is_default: bool, note: str = "") -> None:
+        settings.append(Setting(key, text, "default" if is_default else "input", note))
+
+    record("bridge.type", b.type, False)
+    record("bridge.span", format_quantity(b.span, "m", 4), False)
+    record("bridge.mass_per_length", format_quantity(b.mass_per_length / 1e3, "t/m", 4), False)
+    if b.bending_stiffness is not None:
+        record("bridge.bending_stiffness", format_quantity(b.bending_stiffness / 1e9, "GN*m^2", 4), False)
+    else:
+        record("bridge.natural_frequency", format_quantity(b.natural_frequency, "Hz", 4), False)
+    record("bridge.material", b.material, False)
+    if b.damping is not None:
+        record("bridge.damping", format_quantity(100 * b.damping, "percent", 3), False, "used as given: no Table 6.6, no additional damping")
+    else:
+        record("bridge.damping", "EN 1991-2 Table 6.6 + additional damping", True, "see the method statement")
+    record("track.type", model.track.type, False)
+    record(
+        "track.maintenance",
+        model.track.maintenance,
+        not given("track", "maintenance"),
+        "Phi3 (standard maintenance), EN 1991-2 6.4.5.2(3)" if model.track.maintenance == "standard" else "Phi2 (careful maintenance), EN 1991-2 6.4.5.2(2)",
+    )
+    record("line.max_speed", format_quantity(line.max_speed * 3.6, "km/h", 4), False)
+    record("line.classification_factor", f"{line.classification_factor:g}", not given("line", "classification_factor"), "alpha applied to LM71 (EN 1991-2 6.3.2(3))")
+
+    speed_min = an.speed_min if an.speed_min is not None else en1991_2.speed_min_default()
+    speed_max = an.speed_max if an.speed_max is not None else en1991_2.speed_max_factor() * line.max_speed
+    speed_step = an.speed_step if an.speed_step is not None else DEFAULT_SPEED_STEP
+    record("analysis.method", an.method, False)
+    record("analysis.speed_min", format_quantity(speed_min * 3.6, "km/h", 4), an.speed_min is None, "40 m/s, EN 1991-2 6.4.6.2(1)" if an.speed_min is None else "")
+    record("analysis.speed_max", format_quantity(speed_max * 3.6, "km/h", 4), an.speed_max is None, "1.2 x line.max_speed, EN 1991-2 6.4.6.2(1)" if an.speed_max is None else "")
+    record("analysis.speed_step", format_quantity(speed_step * 3.6, "km/h", 4), an.speed_step is None)
+    record(
+        "analysis.resonance_refinement",
+        "on" if an.resonance_refinement else "off",
+        not given("analysis", "resonance_refinement"),
+        "1 km/h steps around the peaks of each train's acceleration envelope" if an.resonance_refinement else "",
+    )
+    if speed_min > speed_max:
+        problems.append(
+            Problem(
+                name,
+                "analysis.speed_min",
+                f"a speed range with speed_min <= speed_max ({format_quantity(speed_max * 3.6, 'km/h', 4)})",
+                f"speed_min = {format_quantity(speed_min * 3.6, 'km/h', 4)}: the speed range is empty",
+            )
+        )
+    record(
+        "analysis.modes",
+        str(an.modes) if an.modes is not None else "every mode up to max(30 Hz, 1.5 n0, n3)",
+        an.modes is None,
+        "EN 1990 A2.4.4.2.1(4)P frequency range" if an.modes is None else "",
+    )
+
+    if an.output_points is None:
+        points = (b.span / 2.0,)
+        record("analysis.output_points", f"midspan ({format_quantity(points[0], 'm', 4)})", True)
+    else:
+        points = tuple(an.output_points)
+        record("analysis.output_points", ", ".join(format_quantity(x, "m", 4) for x in points), False)
+        for i, x in enumerate(points):
+            if not 0.0 < x < b.span:
+                problems.append(
+                    Problem(name, f"analysis.output_points[{i}]", f"a position strictly inside the span (0 m, {format_quantity(b.span, 'm', 4)})", format_quantity(x, "m", 4))
+                )
+
+    use = list(tr.use) if tr.use is not None else list(HSLM_A_NAMES)
+    trains = [hslm_a_train(n) for n in dict.fromkeys(use)]
+    record("trains.use", ", ".join(dict.fromkeys(use)) if use else "(none)", tr.use is None, "all ten HSLM-A trains, EN 1991-2 Annex E" if tr.use is None else "")
+    seen = set(HSLM_A_NAMES)
+    for i, custom in enumerate(tr.custom):
+        if custom.name in seen:
+            problems.append(Problem(name, f"trains.custom[{i}].name", "a train name not used by another train", repr(custom.name)))
+            continue
+        seen.add(custom.name)
+        offsets = np.array([a for a, _ in custom.axles])
+        loads = np.array([p for _, p in custom.axles])
+        trains.append(AxleTrain(custom.name, offsets, loads, source=f"custom train in {path.name}"))
+        record(f"trains.custom[{i}]", f"{custom.name}: {len(custom.axles)} axles, {format_quantity(loads.sum() / 1e3, 'kN', 4)}", False)
+    if not trains:
+        problems.append(Problem(name, "trains", "at least one train (trains.use or [[trains.custom]])", "trains.use = [] and no [[trains.custom]]"))
+
+    if problems:
+        raise InputError(problems)
+    return Case(
+        path=path,
+        sha256=digest,
+        project=model.project,
+        span=b.span,
+        mass_per_length=b.mass_per_length,
+        bending_stiffness=b.bending_stiffness,
+        natural_frequency=b.natural_frequency,
+        material=b.material,
+        damping_given=b.damping,
+        track_type=model.track.type,
+        maintenance=model.track.maintenance,
+        max_speed=line.max_speed,
+        classification_factor=line.classification_factor,
+        speed_min=speed_min,
+        speed_max=speed_max,
+        speed_step=speed_step,
+        resonance_refinement=an.resonance_refinement,
+        modes=an.modes,
+        output_points=points,
+        trains=tuple(trains),
+        settings=tuple(settings),
+    )
+
+
+# --- turning pydantic's errors into Problems -------------------------------------------------
+
+
+def _key_path(loc: tuple) -> str:
+    text = ""
+    for part in loc:
+        if isinstance(part, int):
+            text += f"[{part}]"
+        else:
+            text += ("." if text else "") + str(part)
+    return text
+
+
+def _describe_annotation(annotation) -> str:
+    origin = typing.get_origin(annotation)
+    args = typing.get_args(annotation)
+    if origin is typing.Annotated:
+        for meta in args[1:]:
+            extra = getattr(meta, "json_schema_extra", None)
+            if isinstance(extra, dict) and "kind" in extra:
+                return f"{extra['kind']} such as '{extra['example']}'"
+        return _describe_annotation(args[0])
+    if origin is typing.Union:
+        return " or ".join(_describe_annotation(a) for a in args if a is not type(None))
+    if origin is typing.Literal:
+        return "one of " + ", ".join(repr(a) for a in args)
+    if origin is list:
+        return "a list"
+    if isinstance(annotation, type) and issubclass(annotation, pydantic.BaseModel):
+        return "a table with keys " + ", ".join(annotation.model_fields)
+    return {str: "a text string", int: "an integer", bool: "true or false", float: "a number"}.get(annotation, "a value")
+
+
+def _describe_field(info) -> str:
+    if info is None:
+        return "a value"
+    extra = info.json_schema_extra
+    if isinstance(extra, dict) and "kind" in extra:
+        return f"{extra['kind']} such as '{extra['example']}'"
+    return _describe_annotation(info.rebuild_annotation())
+
+
+def _field_at(loc: tuple):
+    """The pydantic FieldInfo at `loc` in BridgeInput, or None."""
+    model = schema.BridgeInput
+    info = None
+    for part in loc:
+        if isinstance(part, int):
+            continue
+        if model is None or part not in getattr(model, "model_fields", {}):
+            return None
+        info = model.model_fields[part]
+        model = _inner_model(info.annotation)
+    return info
+
+
+def _inner_model(annotation):
+    candidates = [annotation, *typing.get_args(annotation)]
+    for c in candidates:
+        if isinstance(c, type) and issubclass(c, pydantic.BaseModel):
+            return c
+        for inner in typing.get_args(c):
+            if isinstance(inner, type) and issubclass(inner, pydantic.BaseModel):
+                return inner
+    return None
+
+
+def _problem_from(file: str, err: dict) -> Problem:
+    loc = tuple(err.get("loc", ()))
+    kind = err.get("type", "")
+    ctx = err.get("ctx") or {}
+    value = err.get("input")
+    key = _key_path(loc)
+    if kind == "eurocheck":
+        return Problem(file, key, ctx["expected"], ctx["found"])
+    if kind == "missing":
+        expected = _describe_field(_field_at(loc))
+        return Problem(file, key, expected, "nothing: the key is missing")
+    if kind == "extra_forbidden":
+        parent = loc[:-1]
+        model = schema.BridgeInput if not parent else _inner_model(_field_at(parent).annotation) if _field_at(parent) else None
+        allowed = ", ".join(model.model_fields) if model is not None else "a known key"
+        return Problem(file, key, f"one of the keys {allowed}", f"the unknown key '{loc[-1]}'")
+    if kind == "literal_error":
+        return Problem(file, key, f"one of {ctx.get('expected', '')}", repr(value))
+    if kind in ("model_type", "dict_type", "model_attributes_type"):
+        return Problem(file, key, "a table", f"{value!r} ({type(value).__name__})")
+    info = _field_at(loc)
+    expected = _describe_field(info) if info is not None else err.get("msg", "a valid value")
+    if kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
+        expected = err.get("msg", expected).replace("Input should be", "a value")
+    if kind in ("too_short",):
+        expected = err.get("msg", expected).replace("List should have", "a list with").replace("Value should have", "a list with")
+    return Problem(file, key, expected, f"{value!r} ({type(value).__name__})")

@@ -1,0 +1,433 @@
+"""Moving constant axle loads on a simply supported beam, by exact modal superposition.
+
+For mode j of a simply supported beam (shape sin(j pi x / L)) an axle P entering at t_k
+forces the modal equation with P sin(Omega_j (t - t_k)) / M_j, Omega_j = j pi v / L, until it
+leaves at t_k + L / v. Every axle on the bridge therefore forces a mode at the same frequency,
+and the modal response is an exact sum of two families of complex exponentials:
+
+    q_j(t) = Re[ w_p(t) + w_h(t) ],
+    w_p(t) = sum over events e with t_e <= t of  g_e C_j  exp(i Omega_j (t - t_e)),
+    w_h(t) = sum over events e with t_e <= t of  g_e B_j  exp(lambda_j (t - t_e)),
+
+where events are axle entries (g = P) and exits (g = -(-1)^j P), C_j is the steady-state
+amplitude, B_j the free-vibration amplitude that starts each axle from rest (and keeps the
+state continuous when it leaves), and lambda_j = -zeta omega + i omega_d. On a uniform time
+grid both sums obey first-order recursions with constant coefficients, evaluated with
+scipy.signal.lfilter (homogeneous part) and a cumulative sum (forced part): the responses at
+the samples are exact, without a time-stepping error. Peaks between samples are found by
+evaluating the same closed form exactly on a fine grid around every candidate sample.
+
+The free vibration after the last axle leaves is followed until the remaining modal amplitudes
+can no longer reach the maximum already found.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.signal import lfilter
+
+from eurocheck.bridges.simply_supported import SimplySupportedBeam
+from eurocheck.trains.axles import AxleTrain
+
+#: Samples per period of the highest frequency present (mode or forcing).
+SAMPLES_PER_PERIOD = 8
+#: Sampled peaks within this fraction of the sampled maximum are refined exactly. A sinusoid
+#: sampled SAMPLES_PER_PERIOD times per period loses at most 1 - cos(pi / 8) = 7.6 % at its
+#: crest; twice that keeps every interval that can hold the true maximum.
+CANDIDATE_MARGIN = 0.15
+#: Parabolic refinement steps on the exact closed form, each shrinking the bracket 4 times.
+REFINE_STEPS = 3
+#: Longest free vibration followed after the last axle, in fundamental periods.
+MAX_FREE_VIBRATION_PERIODS = 50
+#: Speeds processed together: rows of similar duration share one time grid.
+SPEED_BLOCK = 32
+#: Largest growth exp(|Re(rate)| t) allowed inside one segment of an exponential scan.
+_SEGMENT_GROWTH = 30.0
+
+
+class MovingLoadError(RuntimeError):
+    """The moving-load solution could not be completed."""
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Maxima of one train over a range of speeds. Arrays are (n_speeds, n_points).
+
+    Displacements are positive downwards [m]; accelerations [m/s2]; times from the entry of
+    the first axle [s]. `free_vibration_complete` is False where the free vibration was cut
+    after MAX_FREE_VIBRATION_PERIODS while its amplitude could still exceed the maximum found
+    (only possible with almost no damping).
+    """
+
+    train: str
+    speeds: np.ndarray
+    points: np.ndarray
+    displacement_max: np.ndarray
+    displacement_time: np.ndarray
+    acceleration_max: np.ndarray
+    acceleration_time: np.ndarray
+    free_vibration_complete: np.ndarray
+    time_step: float
+
+
+@dataclass(frozen=True)
+class TimeHistory:
+    """Response of one train at one speed: arrays (n_times, n_points)."""
+
+    train: str
+    speed: float
+    points: np.ndarray
+    time: np.ndarray
+    displacement: np.ndarray
+    acceleration: np.ndarray
+    last_axle_exit: float
+
+
+@dataclass(frozen=True)
+class _ModeConstants:
+    """Per-mode constants; speed-dependent ones are (n_speeds, n_modes)."""
+
+    omega_force: np.ndarray  # Omega_j = j pi v / L [rad/s]
+    forced_amplitude: np.ndarray  # C_j [m/N]
+    free_amplitude: np.ndarray  # B_j [m/N]
+    pole: np.ndarray  # lambda_j, shape (n_modes,)
+    exit_sign: np.ndarray  # -(-1)^j, shape (n_modes,)
+
+
+def _mode_constants(beam: SimplySupportedBeam, speeds: np.ndarray) -> _ModeConstants:
+    j = beam.mode_numbers.astype(float)
+    omega = beam.angular_frequencies.copy()
+    zeta = beam.damping_ratios
+    if np.any(zeta >= 1.0):
+        raise MovingLoadError("damping ratio must be below 1 (critical damping) for every mode")
+    M = beam.modal_masses
+    Omega = np.outer(speeds, j * np.pi / beam.span)
+    denominator = omega**2 - Omega**2 + 2j * zeta * omega * Omega
+    # Undamped exact resonance of a single crossing has a finite limit; a relative detuning of
+    # 1e-7 reaches it without the 0/0 of the closed form (effect below 1e-6 on the response).
+    exact = np.abs(denominator) < 1e-7 * omega**2
+    if np.any(exact):
+        denominator = np.where(exact, (omega * (1 + 1e-7)) ** 2 - Omega**2, denominator)
+    C = -1j / (M * denominator)
+    pole = -zeta * omega + 1j * omega * np.sqrt(1.0 - zeta**2)
+    # Free vibration that cancels the forced state (C, i Omega C) when an axle enters.
+    dq = -C.real
+    dv = -(1j * Omega * C).real
+    B = dq + 1j * (pole.real * dq - dv) / pole.imag
+    return _ModeConstants(
+        omega_force=Omega,
+        forced_amplitude=C,
+        free_amplitude=B,
+        pole=pole,
+        exit_sign=-((-1.0) ** j),
+    )
+
+
+def time_step_for(beam: SimplySupportedBeam, max_speed: float) -> float:
+    """Grid step resolving the highest modal or forcing frequency SAMPLES_PER_PERIOD times [s]."""
+    f_modes = float(beam.frequencies.max())
+    f_force = float(beam.mode_numbers.max()) * max_speed / (2.0 * beam.span)
+    return 1.0 / (SAMPLES_PER_PERIOD * max(f_modes, f_force))
+
+
+def _events(train: AxleTrain, span: float, exit_sign: np.ndarray):
+    """Entry and exit positions of the axles, sorted [m], and weights g (n_modes, n_events) [N].
+
+    An event at position s happens at time s / v, so one ordering serves every speed.
+    """
+    positions = np.concatenate([train.offsets, train.offsets + span])
+    weights = np.concatenate(
+        [np.broadcast_to(train.loads, (exit_sign.size, train.axle_count)), exit_sign[:, None] * train.loads], axis=1
+    )
+    order = np.argsort(positions, kind="stable")
+    return positions[order], weights[:, order]
+
+
+def _active_modes(beam: SimplySupportedBeam, points: np.ndarray) -> np.ndarray:
+    """Modes that move at least one output point (e.g. even modes vanish at midspan)."""
+    return np.any(np.abs(beam.shapes(points)) > 1e-9, axis=0)
+
+
+def _exponential_scan(rate, event_times, amplitudes, dt, n_samples):
+    """w[r, n] = sum over events with t_e <= n dt of A[r, e] exp(rate[r] (n dt - t_e)).
+
+    A cumulative sum of the deposits referred to the start of segments short enough that the
+    exponential weights stay bounded (growth below exp(_SEGMENT_GROWTH) inside a segment), with
+    the carry from segment to segment propagated exactly.
+
+    Args:
+        rate: (n_rows,) complex rates [1/s], Re(rate) <= 0.
+        event_times: (n_rows, n_events) [s].
+        amplitudes: (n_rows, n_events) complex.
+        dt: grid step [s]; n_samples: grid length.
+    """
+    n_rows = rate.size
+    decay = float(np.abs(rate.real).max()) * dt
+    oscillating = decay == 0.0
+    # Pure oscillations are cut into short segments so that the table of exp(rate t) is small.
+    seg_len = 128 if oscillating else int(max(64, _SEGMENT_GROWTH / decay))
+    seg_len = min(seg_len, n_samples)
+    n_seg = -(-n_samples // seg_len)
+    sample = np.ceil(event_times / dt - 1e-9).astype(np.int64)
+    segment_start = (sample // seg_len) * (seg_len * dt)
+    deposits = amplitudes * np.exp(-rate[:, None] * (event_times - segment_start))
+    flat = (np.arange(n_rows)[:, None] * (n_seg * seg_len) + sample).ravel()
+    w = np.zeros(n_rows * n_seg * seg_len, dtype=complex)
+    np.add.at(w, flat, deposits.ravel())
+    w = w.reshape(n_rows, n_seg, seg_len)
+    np.cumsum(w, axis=2, out=w)
+    if n_seg > 1:
+        # carry into segment k: every earlier deposit referred to segment k's start
+        across = np.exp(rate * seg_len * dt)
+        if oscillating:
+            powers = across[:, None] ** np.arange(n_seg)[None, :]
+            totals = np.cumsum(w[:, :-1, -1] / powers[:, :-1], axis=1)
+            w[:, 1:, :] += (totals * powers[:, 1:])[:, :, None]
+        else:
+            for k in range(1, n_seg):
+                w[:, k, :] += (across * w[:, k - 1, -1])[:, None]
+    uniform = bool(np.all(rate == rate[0]))
+    local = np.exp(np.outer(rate[:1] if uniform else rate, dt * np.arange(seg_len)))
+    w *= local[:, None, :]
+    return w.reshape(n_rows, n_seg * seg_len)[:, :n_samples]
+
+
+def _block(beam, train, speeds, points, dt, consts):
+    """Exact sampled response of one train at a block of speeds sharing one grid."""
+    phi = beam.shapes(points)  # (n_points, n_modes)
+    positions, weights = _events(train, beam.span, consts.exit_sign)
+    times = positions[None, :] / speeds[:, None]  # (n_speeds, n_events)
+    period = 1.0 / float(beam.frequencies.min())
+    n_samples = int(np.ceil((times[:, -1].max() + period) / dt)) + 2
+    n_modes = consts.pole.size
+    forced = np.empty((n_modes, speeds.size, n_samples), dtype=complex)
+    free = np.empty_like(forced)
+    displacement = np.zeros((points.size, speeds.size, n_samples))
+    acceleration = np.zeros_like(displacement)
+    for m in range(n_modes):
+        Omega = consts.omega_force[:, m]
+        g = weights[m][None, :]
+        forced[m] = _exponential_scan(1j * Omega, times, g * consts.forced_amplitude[:, m][:, None], dt, n_samples)
+        free[m] = _exponential_scan(
+            np.full(speeds.size, consts.pole[m]), times, g * consts.free_amplitude[:, m][:, None], dt, n_samples
+        )
+        q = forced[m].real + free[m].real
+        qdd = (-(Omega**2))[:, None] * forced[m].real + (consts.pole[m] ** 2 * free[m]).real
+        for p in np.nonzero(phi[:, m])[0]:
+            displacement[p] += phi[p, m] * q
+            acceleration[p] += phi[p, m] * qdd
+    return {
+        "t": dt * np.arange(n_samples),
+        "dt": dt,
+        "speeds": speeds,
+        "positions": positions,
+        "weights": weights,
+        "last_exit": times[:, -1],
+        "displacement": displacement,
+        "acceleration": acceleration,
+        "forced": forced,
+        "free": free,
+        "phi": phi,
+    }
+
+
+def _exact_at(block, consts, rows, query_times, kind):
+    """Exact response ('displacement' or 'acceleration') of rows at arbitrary times.
+
+    Returns (n_points, n_query). Propagates the sampled state from the sample at or before
+    each time and adds the axle events between that sample and the time.
+    """
+    dt = block["dt"]
+    n_samples = block["t"].size
+    base = np.clip(np.floor(query_times / dt + 1e-9).astype(np.int64), 0, n_samples - 1)
+    since = query_times - base * dt
+    speeds = block["speeds"][rows]
+    positions = block["positions"]
+    # events with base time < t_e <= query time, by their position s = v t_e
+    first = np.searchsorted(positions, base * dt * speeds * (1 + 1e-12), side="right")
+    last = np.searchsorted(positions, query_times * speeds, side="right")
+    extra = int((last - first).max(initial=0))
+    result = np.zeros((block["phi"].shape[0], query_times.size))
+    for m in range(consts.pole.size):
+        Omega = consts.omega_force[rows, m]
+        pole = consts.pole[m]
+        forced = block["forced"][m, rows, base] * np.exp(1j * Omega * since)
+        free = block["free"][m, rows, base] * np.exp(pole * since)
+        for k in range(extra):
+            e = np.minimum(first + k, positions.size - 1)
+            present = (first + k) < last
+            g = np.where(present, block["weights"][m][e], 0.0)
+            age = np.where(present, query_times - positions[e] / speeds, 0.0)
+            forced = forced + g * consts.forced_amplitude[rows, m] * np.exp(1j * Omega * age)
+            free = free + g * consts.free_amplitude[rows, m] * np.exp(pole * age)
+        if kind == "displacement":
+            value = forced.real + free.real
+        else:
+            value = -(Omega**2) * forced.real + (pole**2 * free).real
+        result += block["phi"][:, m][:, None] * value[None, :]
+    return result
+
+
+def _refined_maxima(block, consts, kind):
+    """Exact maximum of |response| and its time, per (point, speed).
+
+    Every sampled local maximum of |response| within CANDIDATE_MARGIN of the sampled maximum
+    is refined by successive parabolas through exact evaluations of the closed form.
+    """
+    sampled = np.abs(block[kind])  # (n_points, n_speeds, n_samples)
+    n_points, n_speeds, n_samples = sampled.shape
+    dt = block["dt"]
+    peak = sampled.max(axis=2)
+    inner = sampled[:, :, 1:-1]
+    is_candidate = (
+        (inner >= sampled[:, :, :-2]) & (inner >= sampled[:, :, 2:]) & (inner >= (1.0 - CANDIDATE_MARGIN) * peak[:, :, None])
+    )
+    point_idx, row_idx, sample_idx = np.nonzero(is_candidate)
+    sample_idx = sample_idx + 1
+    t_mid = sample_idx * dt
+    y = [sampled[point_idx, row_idx, sample_idx + k] for k in (-1, 0, 1)]
+    best_value = y[1].copy()
+    best_time = t_mid.copy()
+    h = dt
+    t_max = (n_samples - 1) * dt
+    for _ in range(REFINE_STEPS):
+        curvature = y[0] - 2.0 * y[1] + y[2]
+        safe = np.where(curvature < 0, curvature, -1.0)
+        shift = np.where(curvature < 0, 0.5 * (y[0] - y[2]) / safe, 0.0)
+        t_mid = np.clip(t_mid + np.clip(shift, -1.0, 1.0) * h, 0.0, t_max)
+        h = h / 4.0
+        times = np.stack([np.clip(t_mid + k * h, 0.0, t_max) for k in (-1, 0, 1)])
+        values = _exact_at(block, consts, np.tile(row_idx, 3), times.ravel(), kind)
+        values = np.abs(values[np.tile(point_idx, 3), np.arange(times.size)]).reshape(3, -1)
+        y = list(values)
+        top = values.argmax(axis=0)
+        top_value = values[top, np.arange(top.size)]
+        better = top_value > best_value
+        best_value = np.where(better, top_value, best_value)
+        best_time = np.where(better, times[top, np.arange(top.size)], best_time)
+    maximum = peak.copy()
+    when = np.zeros_like(peak)
+    order = np.argsort(best_value, kind="stable")
+    maximum[point_idx[order], row_idx[order]] = np.maximum(best_value[order], maximum[point_idx[order], row_idx[order]])
+    when[point_idx[order], row_idx[order]] = best_time[order]
+    return maximum, when
+
+
+def _free_vibration_maxima(block, consts, kind, maximum, when):
+    """Follow the free vibration past the grid while its amplitude can exceed the maximum.
+
+    After the grid every axle has left, so each mode is the pure exponential
+    w_h(t_end) exp(lambda (t - t_end)); sum_j |phi_j| |lambda_j|^k |w_h,j| exp(-zeta_j omega_j s)
+    bounds |response| from t_end + s on, which ends the search rigorously.
+    """
+    t = block["t"]
+    # sampled without refinement, so 16 times finer: a crest is missed by < 1 - cos(pi/128)
+    dt = block["dt"] / 16.0
+    phi = block["phi"]
+    state = block["free"][:, :, -1] + block["forced"][:, :, -1]  # (n_modes, n_speeds); forced is ~0 here
+    weight = np.ones_like(consts.pole) if kind == "displacement" else consts.pole**2
+    period = 2.0 * np.pi / np.abs(consts.pole).min()
+    steps = np.arange(1, int(np.ceil(period / dt)) + 1) * dt
+    maximum, when = maximum.copy(), when.copy()
+    for cycle in range(MAX_FREE_VIBRATION_PERIODS + 1):
+        elapsed = cycle * period
+        decay = np.exp(consts.pole.real * elapsed)
+        bound = np.abs(phi) @ (np.abs(weight * decay)[:, None] * np.abs(state))
+        open_rows = np.nonzero(np.any(bound > maximum * (1 + 1e-9), axis=0))[0]
+        if open_rows.size == 0 or cycle == MAX_FREE_VIBRATION_PERIODS:
+            break
+        growth = np.exp(np.outer(consts.pole, elapsed + steps))  # (n_modes, n_steps)
+        modal = ((weight[:, None] * growth)[:, None, :] * state[:, open_rows, None]).real
+        values = np.abs(np.einsum("pm,msn->psn", phi, modal))
+        peak = values.max(axis=2)
+        improved = peak > maximum[:, open_rows]
+        arg_time = t[-1] + elapsed + steps[values.argmax(axis=2)]
+        maximum[:, open_rows] = np.where(improved, peak, maximum[:, open_rows])
+        when[:, open_rows] = np.where(improved, arg_time, when[:, open_rows])
+    complete = np.ones(maximum.shape[1], dtype=bool)
+    complete[open_rows] = False
+    return maximum, when, complete
+
+
+def sweep(
+    beam: SimplySupportedBeam,
+    train: AxleTrain,
+    speeds: np.ndarray,
+    points: np.ndarray,
+    time_step: float | None = None,
+) -> SweepResult:
+    """Maximum displacement and acceleration of `beam` under `train` at every speed.
+
+    Args:
+        beam: modal model of the bridge.
+        train: axle offsets [m] and loads [N].
+        speeds: train speeds [m/s], positive.
+        points: output positions along the span [m].
+        time_step: sampling step [s]; default from `time_step_for` at the highest speed.
+    """
+    speeds = np.asarray(speeds, dtype=float)
+    points = np.atleast_1d(np.asarray(points, dtype=float))
+    if speeds.size == 0 or np.any(speeds <= 0):
+        raise MovingLoadError("speeds must be positive and at least one")
+    active = _active_modes(beam, points)
+    if not active.any():
+        raise MovingLoadError("no retained mode moves the requested output points (points on the supports?)")
+    model = SimplySupportedBeam(
+        span=beam.span,
+        mass_per_length=beam.mass_per_length,
+        bending_stiffness=beam.bending_stiffness,
+        mode_numbers=beam.mode_numbers[active],
+        damping_ratios=beam.damping_ratios[active],
+    )
+    dt = time_step if time_step is not None else time_step_for(beam, float(speeds.max()))
+    shape = (points.size, speeds.size)
+    out = {k: np.zeros(shape) for k in ("dmax", "dtime", "amax", "atime")}
+    complete = np.ones(speeds.size, dtype=bool)
+    order = np.argsort(speeds)
+    for start in range(0, speeds.size, SPEED_BLOCK):
+        idx = order[start : start + SPEED_BLOCK]
+        consts = _mode_constants(model, speeds[idx])
+        block = _block(model, train, speeds[idx], points, dt, consts)
+        for kind, vkey, tkey in (("displacement", "dmax", "dtime"), ("acceleration", "amax", "atime")):
+            maximum, when = _refined_maxima(block, consts, kind)
+            maximum, when, done = _free_vibration_maxima(block, consts, kind, maximum, when)
+            out[vkey][:, idx] = maximum
+            out[tkey][:, idx] = when
+            complete[idx] &= done
+    return SweepResult(
+        train=train.name,
+        speeds=speeds,
+        points=points,
+        displacement_max=out["dmax"].T,
+        displacement_time=out["dtime"].T,
+        acceleration_max=out["amax"].T,
+        acceleration_time=out["atime"].T,
+        free_vibration_complete=complete,
+        time_step=dt,
+    )
+
+
+def time_history(
+    beam: SimplySupportedBeam,
+    train: AxleTrain,
+    speed: float,
+    points: np.ndarray,
+    time_step: float | None = None,
+) -> TimeHistory:
+    """Sampled displacement and acceleration of one train at one speed (exact at the samples)."""
+    points = np.atleast_1d(np.asarray(points, dtype=float))
+    speeds = np.array([float(speed)])
+    dt = time_step if time_step is not None else time_step_for(beam, float(speed))
+    consts = _mode_constants(beam, speeds)
+    block = _block(beam, train, speeds, points, dt, consts)
+    return TimeHistory(
+        train=train.name,
+        speed=float(speed),
+        points=points,
+        time=block["t"],
+        displacement=block["displacement"][:, 0, :].T,
+        acceleration=block["acceleration"][:, 0, :].T,
+        last_axle_exit=float(block["last_exit"][0]),
+    )
