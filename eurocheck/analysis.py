@@ -14,7 +14,7 @@ from eurocheck.bridges.simply_supported import (
     natural_frequency,
 )
 from eurocheck.codes import en1991_2
-from eurocheck.config.loader import Case
+from eurocheck.config.loader import Case, Damping
 from eurocheck.solver.moving_load import SweepResult, TimeHistory, sweep, time_history
 from eurocheck.solver.static import StaticMaximum, lm71_deflection, train_static_maxima
 from eurocheck.trains.axles import AxleTrain
@@ -23,16 +23,6 @@ from eurocheck.trains.axles import AxleTrain
 REFINEMENT_STEP = 1.0 / 3.6
 #: Local peaks of a train's acceleration envelope at least this fraction of its maximum are refined.
 REFINEMENT_PEAK_FRACTION = 0.7
-
-
-@dataclass(frozen=True)
-class Damping:
-    """Damping ratio used for every mode, with the parts it was built from [-]."""
-
-    ratio: float
-    table_value: float | None  # EN 1991-2 Table 6.6 [-]
-    additional: float | None  # Delta zeta, EN 1991-2 eq. 6.13 [-]
-    source: str
 
 
 @dataclass(frozen=True)
@@ -75,18 +65,6 @@ class AnalysisResult:
     @property
     def max_mode_frequency(self) -> float:
         return float(self.beam.frequencies.max())
-
-
-def damping_for(case: Case) -> Damping:
-    """The damping ratio: as given, or EN 1991-2 Table 6.6 plus the additional damping."""
-    if case.damping_given is not None:
-        return Damping(case.damping_given, None, None, "given in the input (used as is: no Table 6.6, no additional damping)")
-    table = en1991_2.zeta_lower_bound(case.material, case.span)
-    extra = en1991_2.delta_zeta(case.span)
-    source = f"EN 1991-2:2003 Table 6.6 ({case.material.replace('_', ' ')}, L = {case.span:g} m): {table:.3f} %"
-    if extra > 0:
-        source += f" + additional damping for L < 30 m, eq. (6.13): {extra:.3f} %"
-    return Damping((table + extra) / 100.0, table / 100.0, extra / 100.0, source)
 
 
 def build_beam(case: Case, damping: Damping) -> tuple[SimplySupportedBeam, float, float, float]:
@@ -163,17 +141,20 @@ def lm71_response(case: Case, beam: SimplySupportedBeam) -> Lm71Response:
 
 
 def run(case: Case, progress: Callable[[str], None] | None = None) -> AnalysisResult:
-    """Run the moving-load sweep for every train, the static responses and the governing histories."""
-    damping = damping_for(case)
+    """Run the moving-load sweep for every train, the static responses and the governing histories.
+
+    `progress`, if given, is called with each train's name once its sweep is done.
+    """
+    damping = case.damping
     beam, n0, n3, limit = build_beam(case, damping)
     speeds = case.speeds()
     points = np.asarray(case.output_points)
     notes = []
     responses = []
     for train in case.trains:
+        responses.append(_train_response(beam, case, train, speeds, points))
         if progress is not None:
             progress(train.name)
-        responses.append(_train_response(beam, case, train, speeds, points))
     incomplete = [r.train.name for r in responses if not r.sweep.free_vibration_complete.all()]
     if incomplete:
         notes.append(

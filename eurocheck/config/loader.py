@@ -32,6 +32,28 @@ class Setting:
 
 
 @dataclass(frozen=True)
+class Damping:
+    """Damping ratio used for every mode, with the parts it was built from [-]."""
+
+    ratio: float
+    table_value: float | None  # EN 1991-2 Table 6.6 [-]
+    additional: float | None  # Delta zeta, EN 1991-2 eq. 6.13 [-]
+    source: str
+
+
+def damping_for(material: str, span: float, given: float | None) -> Damping:
+    """The damping ratio: as given, or EN 1991-2 Table 6.6 plus the additional damping."""
+    if given is not None:
+        return Damping(given, None, None, "given in the input (used as is: no Table 6.6, no additional damping)")
+    table = en1991_2.zeta_lower_bound(material, span)
+    extra = en1991_2.delta_zeta(span)
+    source = f"EN 1991-2:2003 Table 6.6 ({material.replace('_', ' ')}, L = {span:g} m): {table:.3f} %"
+    if extra > 0:
+        source += f" + additional damping for L < 30 m, eq. (6.13): {extra:.3f} %"
+    return Damping((table + extra) / 100.0, table / 100.0, extra / 100.0, source)
+
+
+@dataclass(frozen=True)
 class Case:
     """Everything the analysis needs, in SI units, with the record of defaults applied."""
 
@@ -43,7 +65,7 @@ class Case:
     bending_stiffness: float | None
     natural_frequency: float | None
     material: str
-    damping_given: float | None
+    damping: Damping
     track_type: str
     maintenance: str
     max_speed: float
@@ -111,10 +133,11 @@ def _resolve(path: Path, digest: str, model: schema.BridgeInput, raw: dict) -> C
     else:
         record("bridge.natural_frequency", format_quantity(b.natural_frequency, "Hz", 4), False)
     record("bridge.material", b.material, False)
+    damping = damping_for(b.material, b.span, b.damping)
     if b.damping is not None:
-        record("bridge.damping", format_quantity(100 * b.damping, "percent", 3), False, "used as given: no Table 6.6, no additional damping")
+        record("bridge.damping", f"{100 * b.damping:.4g} %", False, "used as given: no Table 6.6, no additional damping")
     else:
-        record("bridge.damping", "EN 1991-2 Table 6.6 + additional damping", True, "see the method statement")
+        record("bridge.damping", f"{100 * damping.ratio:.3f} %", True, damping.source)
     record("track.type", model.track.type, False)
     record(
         "track.maintenance",
@@ -193,7 +216,7 @@ def _resolve(path: Path, digest: str, model: schema.BridgeInput, raw: dict) -> C
         bending_stiffness=b.bending_stiffness,
         natural_frequency=b.natural_frequency,
         material=b.material,
-        damping_given=b.damping,
+        damping=damping,
         track_type=model.track.type,
         maintenance=model.track.maintenance,
         max_speed=line.max_speed,

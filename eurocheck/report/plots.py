@@ -1,0 +1,77 @@
+"""Report figures as SVG text (vector graphics in the PDF)."""
+
+from __future__ import annotations
+
+import io
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+plt.rcParams.update(
+    {
+        "font.family": "DejaVu Sans",
+        "font.size": 8,
+        "axes.grid": True,
+        "grid.linewidth": 0.4,
+        "grid.alpha": 0.5,
+        "axes.linewidth": 0.6,
+        "lines.linewidth": 1.0,
+        "svg.hashsalt": "eurocheck",  # identical input gives identical SVG
+        "svg.fonttype": "path",
+    }
+)
+
+
+def _svg(fig) -> str:
+    buffer = io.StringIO()
+    fig.savefig(buffer, format="svg", bbox_inches="tight", metadata={"Date": None, "Creator": "eurocheck"})
+    plt.close(fig)
+    text = buffer.getvalue()
+    return text[text.index("<svg") :]
+
+
+def envelope_figure(
+    curves: list[tuple[str, np.ndarray, np.ndarray]],
+    ylabel: str,
+    limit: float | None = None,
+    limit_label: str = "",
+    governing: tuple[float, float] | None = None,
+) -> str:
+    """Maximum response against speed, one curve per train, the limit as a dashed line.
+
+    Args:
+        curves: (train name, speeds [km/h], values [plot unit]) per train.
+        limit: limit value [plot unit], drawn when given.
+        governing: (speed [km/h], value) of the governing case, marked.
+    """
+    fig, ax = plt.subplots(figsize=(6.6, 3.4))
+    colours = plt.get_cmap("tab10")
+    for i, (name, speed, value) in enumerate(curves):
+        ax.plot(speed, value, color=colours(i % 10), label=name, linestyle="-" if i < 10 else "--")
+    if limit is not None:
+        ax.axhline(limit, color="#b00020", linestyle="--", linewidth=1.2, label=limit_label)
+    if governing is not None:
+        ax.plot(*governing, marker="o", markersize=5, markerfacecolor="none", markeredgecolor="black", linestyle="none", label="governing")
+    ax.set_xlabel("Train speed [km/h]")
+    ax.set_ylabel(ylabel)
+    ax.set_ylim(bottom=0)
+    ax.legend(fontsize=6.5, ncol=2, loc="upper left", frameon=False)
+    return _svg(fig)
+
+
+def history_figure(time: np.ndarray, value: np.ndarray, ylabel: str, title: str, exit_time: float, limit: float | None = None) -> str:
+    """A time history with the instant the last axle leaves and the +- limit."""
+    fig, ax = plt.subplots(figsize=(6.6, 2.6))
+    ax.plot(time, value, color="#1f4e79", linewidth=0.6)
+    ax.axvline(exit_time, color="grey", linestyle=":", linewidth=0.8)
+    ax.annotate("last axle leaves", (exit_time, ax.get_ylim()[1]), fontsize=6.5, ha="right", va="top", rotation=90, color="grey")
+    if limit is not None:
+        for sign in (1, -1):
+            ax.axhline(sign * limit, color="#b00020", linestyle="--", linewidth=1.0)
+    ax.set_xlabel("Time from the entry of the first axle [s]")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=8)
+    return _svg(fig)

@@ -1,0 +1,128 @@
+"""The machine-readable result written by --json (schema documented in docs/results-json.md)."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from eurocheck import __version__
+from eurocheck.analysis import AnalysisResult
+from eurocheck.checks.evaluate import NOT_APPLICABLE, CheckResult, verdict
+
+SCHEMA_VERSION = 1
+
+
+def envelope_table(result: AnalysisResult) -> pd.DataFrame:
+    """One row per train and speed: maxima over the output points and where they occur."""
+    frames = []
+    for r in result.trains:
+        s = r.sweep
+        ia = np.argmax(s.acceleration_max, axis=1)
+        idd = np.argmax(s.displacement_max, axis=1)
+        rows = np.arange(s.speeds.size)
+        frames.append(
+            pd.DataFrame(
+                {
+                    "train": r.train.name,
+                    "speed_kmh": np.round(s.speeds * 3.6, 6),
+                    "deck_acceleration_max": s.acceleration_max[rows, ia],
+                    "acceleration_x_m": s.points[ia],
+                    "deck_displacement_max": s.displacement_max[rows, idd],
+                    "displacement_x_m": s.points[idd],
+                }
+            )
+        )
+    return pd.concat(frames, ignore_index=True)
+
+
+def _check_record(c: CheckResult) -> dict:
+    g = c.governing
+    return {
+        "id": c.rule.id,
+        "standard": c.rule.standard,
+        "clause": c.rule.clause,
+        "title": c.rule.title,
+        "value": c.value,
+        "limit": c.limit,
+        "unit": c.unit,
+        "utilisation": c.utilisation if c.utilisation is not None and np.isfinite(c.utilisation) else None,
+        "status": c.status,
+        "reason": c.reason or None,
+        "confidence": c.rule.confidence,
+        "source": c.rule.source,
+        "governing": None
+        if g is None
+        else {"train": g.train, "speed_kmh": None if g.speed is None else round(g.speed * 3.6, 6), "x_m": g.x},
+    }
+
+
+def _resolved_inputs(result: AnalysisResult) -> dict:
+    case = result.case
+    return {
+        "project": case.project.model_dump(),
+        "bridge": {
+            "type": "simply_supported",
+            "span_m": case.span,
+            "mass_per_length_kg_per_m": case.mass_per_length,
+            "bending_stiffness_N_m2": result.beam.bending_stiffness,
+            "material": case.material,
+            "damping_ratio": result.damping.ratio,
+            "damping_source": result.damping.source,
+        },
+        "modes": [{"j": int(j), "frequency_Hz": float(f)} for j, f in zip(result.beam.mode_numbers, result.beam.frequencies)],
+        "track": {"type": case.track_type, "maintenance": case.maintenance},
+        "line": {"max_speed_m_per_s": case.max_speed, "classification_factor": case.classification_factor},
+        "analysis": {
+            "method": "moving_load",
+            "speed_min_m_per_s": case.speed_min,
+            "speed_max_m_per_s": case.speed_max,
+            "speed_step_m_per_s": case.speed_step,
+            "resonance_refinement": case.resonance_refinement,
+            "output_points_m": list(case.output_points),
+            "time_step_s": result.trains[0].sweep.time_step,
+        },
+        "trains": [{"name": t.name, "axle_count": t.axle_count, "offsets_m": t.offsets.tolist(), "loads_N": t.loads.tolist(), "source": t.source} for t in case.trains],
+        "defaults_applied": [dataclasses.asdict(s) for s in case.defaults_applied],
+    }
+
+
+def result_document(result: AnalysisResult, checks: list[CheckResult]) -> dict:
+    return {
+        "schema_version": SCHEMA_VERSION,
+        "eurocheck_version": __version__,
+        "input_file": str(result.case.path),
+        "input_sha256": result.case.sha256,
+        "verdict": verdict(checks),
+        "checks": [_check_record(c) for c in checks if c.status != NOT_APPLICABLE],
+        "not_applicable": [{"id": c.rule.id, "clause": c.rule.clause, "reason": c.reason} for c in checks if c.status == NOT_APPLICABLE],
+        "envelopes": envelope_table(result).to_dict(orient="records"),
+        "trains": [
+            {
+                "train": r.train.name,
+                "static_displacement_max_m": float(r.static_displacement.max()),
+                "phi_dyn": r.phi_dyn,
+                "phi_dyn_speed_kmh": round(r.phi_dyn_speed * 3.6, 6),
+            }
+            for r in result.trains
+        ],
+        "lm71": {
+            "deflection_m": result.lm71.deflection,
+            "deflection_lm71_only_m": result.lm71.basic.value,
+            "x_m": result.lm71.basic.x,
+            "alpha": result.lm71.alpha,
+            "Phi": result.lm71.Phi,
+            "Phi_name": result.lm71.Phi_name,
+            "L_Phi_m": result.lm71.L_Phi,
+        },
+        "notes": list(result.notes),
+        "resolved_inputs": _resolved_inputs(result),
+    }
+
+
+def write(result: AnalysisResult, checks: list[CheckResult], path: Path) -> Path:
+    path.write_text(json.dumps(result_document(result, checks), indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    return path
