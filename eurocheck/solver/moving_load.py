@@ -36,15 +36,17 @@ SAMPLES_PER_PERIOD = 8
 #: Sampled peaks within this fraction of the sampled maximum are refined exactly. A sinusoid
 #: sampled SAMPLES_PER_PERIOD times per period loses at most 1 - cos(pi / 8) = 7.6 % at its
 #: crest; twice that keeps every interval that can hold the true maximum.
-CANDIDATE_MARGIN = 0.15
-#: Parabolic refinement steps on the exact closed form, each shrinking the bracket 4 times.
-REFINE_STEPS = 3
+CANDIDATE_MARGIN = 0.152
+#: Newton steps on the exact derivative when refining a sampled peak.
+NEWTON_STEPS = 4
 #: Longest free vibration followed after the last axle, in fundamental periods.
 MAX_FREE_VIBRATION_PERIODS = 50
-#: Speeds processed together: rows of similar duration share one time grid.
-SPEED_BLOCK = 32
-#: Largest growth exp(|Re(rate)| t) allowed inside one segment of an exponential scan.
-_SEGMENT_GROWTH = 30.0
+#: Speeds processed together on one time grid, and the most samples such a group may hold.
+SPEED_BLOCK = 64
+BLOCK_SAMPLES = 1_500_000
+#: Largest growth exp(|Re(rate)| t) inside one segment of an exponential scan: sums of
+#: deposits referred to a segment start then lose at most exp(5) * eps of precision.
+_SEGMENT_GROWTH = 5.0
 
 
 class MovingLoadError(RuntimeError):
@@ -153,44 +155,49 @@ def _active_modes(beam: SimplySupportedBeam, points: np.ndarray) -> np.ndarray:
 def _exponential_scan(rate, event_times, amplitudes, dt, n_samples):
     """w[r, n] = sum over events with t_e <= n dt of A[r, e] exp(rate[r] (n dt - t_e)).
 
-    A cumulative sum of the deposits referred to the start of segments short enough that the
-    exponential weights stay bounded (growth below exp(_SEGMENT_GROWTH) inside a segment), with
-    the carry from segment to segment propagated exactly.
+    Between two events (or segment starts) the sum referred to the start of its segment is
+    constant, so it is computed once per event from small arrays and spread over the samples
+    with np.repeat; the samples then only need the factor exp(rate (t_n - T_segment)).
+    Segments keep that factor and the referred deposits within exp(+-_SEGMENT_GROWTH), and the
+    carry from segment to segment is propagated exactly.
 
     Args:
         rate: (n_rows,) complex rates [1/s], Re(rate) <= 0.
-        event_times: (n_rows, n_events) [s].
+        event_times: (n_rows, n_events) [s], ascending along each row.
         amplitudes: (n_rows, n_events) complex.
         dt: grid step [s]; n_samples: grid length.
     """
-    n_rows = rate.size
+    n_rows, n_events = event_times.shape
     decay = float(np.abs(rate.real).max()) * dt
-    oscillating = decay == 0.0
-    # Pure oscillations are cut into short segments so that the table of exp(rate t) is small.
-    seg_len = 128 if oscillating else int(max(64, _SEGMENT_GROWTH / decay))
+    seg_len = 256 if decay == 0.0 else int(max(64, _SEGMENT_GROWTH / decay))
     seg_len = min(seg_len, n_samples)
     n_seg = -(-n_samples // seg_len)
     sample = np.ceil(event_times / dt - 1e-9).astype(np.int64)
-    segment_start = (sample // seg_len) * (seg_len * dt)
-    deposits = amplitudes * np.exp(-rate[:, None] * (event_times - segment_start))
-    flat = (np.arange(n_rows)[:, None] * (n_seg * seg_len) + sample).ravel()
-    w = np.zeros(n_rows * n_seg * seg_len, dtype=complex)
-    np.add.at(w, flat, deposits.ravel())
-    w = w.reshape(n_rows, n_seg, seg_len)
-    np.cumsum(w, axis=2, out=w)
-    if n_seg > 1:
-        # carry into segment k: every earlier deposit referred to segment k's start
-        across = np.exp(rate * seg_len * dt)
-        if oscillating:
-            powers = across[:, None] ** np.arange(n_seg)[None, :]
-            totals = np.cumsum(w[:, :-1, -1] / powers[:, :-1], axis=1)
-            w[:, 1:, :] += (totals * powers[:, 1:])[:, :, None]
-        else:
-            for k in range(1, n_seg):
-                w[:, k, :] += (across * w[:, k - 1, -1])[:, None]
+    segment = sample // seg_len
+    deposits = amplitudes * np.exp(-rate[:, None] * (event_times - segment * (seg_len * dt)))
+    flat = (np.arange(n_rows)[:, None] * n_seg + segment).ravel()
+    totals = (
+        np.bincount(flat, weights=deposits.real.ravel(), minlength=n_rows * n_seg)
+        + 1j * np.bincount(flat, weights=deposits.imag.ravel(), minlength=n_rows * n_seg)
+    ).reshape(n_rows, n_seg)
+    # carry into segment s = sum over s' < s of exp(rate (s - s') seg_len dt) totals[s']
+    lag = np.arange(n_seg)[:, None] - np.arange(n_seg)[None, :]
+    powers = np.exp(np.outer(rate, seg_len * dt * np.arange(n_seg)))  # (n_rows, n_seg)
+    transfer = np.where(lag > 0, powers[:, np.clip(lag, 0, None)], 0.0)  # (n_rows, n_seg, n_seg)
+    carry = np.einsum("rst,rt->rs", transfer, totals)
+    # value after each event: its segment's carry plus the deposits of that segment so far
+    before_segment = np.concatenate([np.zeros((n_rows, 1)), np.cumsum(totals, axis=1)[:, :-1]], axis=1)
+    after_event = np.take_along_axis(carry - before_segment, segment, axis=1) + np.cumsum(deposits, axis=1)
+    # breakpoints: segment starts (first when they share a sample with an event), then events
+    starts = np.broadcast_to(np.arange(n_seg) * seg_len, (n_rows, n_seg))
+    keys = np.concatenate([2 * starts, 2 * sample + 1], axis=1)
+    order = np.argsort(keys, axis=1, kind="stable")
+    values = np.take_along_axis(np.concatenate([carry, after_event], axis=1), order, axis=1)
+    at = np.take_along_axis(np.concatenate([starts, sample], axis=1), order, axis=1)
+    counts = np.diff(np.concatenate([at, np.full((n_rows, 1), n_seg * seg_len)], axis=1), axis=1)
+    w = np.repeat(values.ravel(), counts.ravel()).reshape(n_rows, n_seg, seg_len)
     uniform = bool(np.all(rate == rate[0]))
-    local = np.exp(np.outer(rate[:1] if uniform else rate, dt * np.arange(seg_len)))
-    w *= local[:, None, :]
+    w *= np.exp(np.outer(rate[:1] if uniform else rate, dt * np.arange(seg_len)))[:, None, :]
     return w.reshape(n_rows, n_seg * seg_len)[:, :n_samples]
 
 
@@ -233,11 +240,15 @@ def _block(beam, train, speeds, points, dt, consts):
     }
 
 
-def _exact_at(block, consts, rows, query_times, kind):
-    """Exact response ('displacement' or 'acceleration') of rows at arbitrary times.
+_ORDER = {"displacement": 0, "acceleration": 2}
 
-    Returns (n_points, n_query). Propagates the sampled state from the sample at or before
-    each time and adds the axle events between that sample and the time.
+
+def _exact_at(block, consts, rows, query_times, order, count=1):
+    """Exact time derivatives order ... order + count - 1 of the displacement at arbitrary times.
+
+    Returns (count, n_points, n_query). Propagates the sampled state from the sample at or
+    before each time and adds the axle events between that sample and the time; derivatives of
+    the forced part carry (i Omega)^k, of the free part lambda^k.
     """
     dt = block["dt"]
     n_samples = block["t"].size
@@ -249,7 +260,7 @@ def _exact_at(block, consts, rows, query_times, kind):
     first = np.searchsorted(positions, base * dt * speeds * (1 + 1e-12), side="right")
     last = np.searchsorted(positions, query_times * speeds, side="right")
     extra = int((last - first).max(initial=0))
-    result = np.zeros((block["phi"].shape[0], query_times.size))
+    result = np.zeros((count, block["phi"].shape[0], query_times.size))
     for m in range(consts.pole.size):
         Omega = consts.omega_force[rows, m]
         pole = consts.pole[m]
@@ -262,57 +273,94 @@ def _exact_at(block, consts, rows, query_times, kind):
             age = np.where(present, query_times - positions[e] / speeds, 0.0)
             forced = forced + g * consts.forced_amplitude[rows, m] * np.exp(1j * Omega * age)
             free = free + g * consts.free_amplitude[rows, m] * np.exp(pole * age)
-        if kind == "displacement":
-            value = forced.real + free.real
-        else:
-            value = -(Omega**2) * forced.real + (pole**2 * free).real
-        result += block["phi"][:, m][:, None] * value[None, :]
+        k = np.arange(order, order + count)[:, None]
+        value = ((1j * Omega[None, :]) ** k * forced[None, :]).real + (pole**k * free[None, :]).real  # (count, n_query)
+        result += block["phi"][:, m][None, :, None] * value[:, None, :]
     return result
 
 
-def _refined_maxima(block, consts, kind):
-    """Exact maximum of |response| and its time, per (point, speed).
+def _refined_maxima(block, consts):
+    """Exact maxima of |displacement| and |acceleration| and their times, per (point, speed).
 
-    Every sampled local maximum of |response| within CANDIDATE_MARGIN of the sampled maximum
-    is refined by successive parabolas through exact evaluations of the closed form.
+    Candidates are the sampled local maxima of |response| within CANDIDATE_MARGIN of the sampled
+    maximum. Each is refined by Newton's method on the exact derivative of the closed form, and
+    the response is also evaluated at every axle event, where the next derivative jumps and a
+    maximum can sit on the kink.
+    Both responses share the exact evaluations (derivatives 0 to 4 of the displacement).
     """
-    sampled = np.abs(block[kind])  # (n_points, n_speeds, n_samples)
-    n_points, n_speeds, n_samples = sampled.shape
     dt = block["dt"]
-    peak = sampled.max(axis=2)
-    inner = sampled[:, :, 1:-1]
-    is_candidate = (
-        (inner >= sampled[:, :, :-2]) & (inner >= sampled[:, :, 2:]) & (inner >= (1.0 - CANDIDATE_MARGIN) * peak[:, :, None])
-    )
-    point_idx, row_idx, sample_idx = np.nonzero(is_candidate)
-    sample_idx = sample_idx + 1
-    t_mid = sample_idx * dt
-    y = [sampled[point_idx, row_idx, sample_idx + k] for k in (-1, 0, 1)]
-    best_value = y[1].copy()
-    best_time = t_mid.copy()
-    h = dt
+    n_points, n_speeds, n_samples = block["displacement"].shape
     t_max = (n_samples - 1) * dt
-    for _ in range(REFINE_STEPS):
-        curvature = y[0] - 2.0 * y[1] + y[2]
-        safe = np.where(curvature < 0, curvature, -1.0)
-        shift = np.where(curvature < 0, 0.5 * (y[0] - y[2]) / safe, 0.0)
-        t_mid = np.clip(t_mid + np.clip(shift, -1.0, 1.0) * h, 0.0, t_max)
-        h = h / 4.0
-        times = np.stack([np.clip(t_mid + k * h, 0.0, t_max) for k in (-1, 0, 1)])
-        values = _exact_at(block, consts, np.tile(row_idx, 3), times.ravel(), kind)
-        values = np.abs(values[np.tile(point_idx, 3), np.arange(times.size)]).reshape(3, -1)
-        y = list(values)
-        top = values.argmax(axis=0)
-        top_value = values[top, np.arange(top.size)]
-        better = top_value > best_value
-        best_value = np.where(better, top_value, best_value)
-        best_time = np.where(better, times[top, np.arange(top.size)], best_time)
-    maximum = peak.copy()
-    when = np.zeros_like(peak)
-    order = np.argsort(best_value, kind="stable")
-    maximum[point_idx[order], row_idx[order]] = np.maximum(best_value[order], maximum[point_idx[order], row_idx[order]])
-    when[point_idx[order], row_idx[order]] = best_time[order]
-    return maximum, when
+    event_times = block["positions"][None, :] / block["speeds"][:, None]  # (n_speeds, n_events)
+    peaks, kinds, points, rows, starts = [], [], [], [], []
+    for kind in ("displacement", "acceleration"):
+        sampled = np.abs(block[kind])
+        peak = sampled.max(axis=2)
+        inner = sampled[:, :, 1:-1]
+        is_candidate = (
+            (inner >= sampled[:, :, :-2]) & (inner >= sampled[:, :, 2:]) & (inner >= (1.0 - CANDIDATE_MARGIN) * peak[:, :, None])
+        )
+        p, r, n = np.nonzero(is_candidate)
+        t0 = (n + 1) * dt
+        # Newton from the sample, and from both sides of any event within the interval, whose
+        # kink would stop an iteration started across it
+        kth = np.searchsorted(block["positions"], (t0 - dt) * block["speeds"][r])
+        near = kth < event_times.shape[1]
+        t_event = np.where(near, event_times[r, np.minimum(kth, event_times.shape[1] - 1)], np.inf)
+        near &= t_event <= t0 + dt
+        side = 1e-9 * dt
+        for chosen, start in ((slice(None), t0), (near, t_event - side), (near, t_event + side)):
+            kinds.append(np.full(p[chosen].size, _ORDER[kind]))
+            points.append(p[chosen])
+            rows.append(r[chosen])
+            starts.append(start[chosen])
+        peaks.append(peak)
+    order = np.concatenate(kinds)
+    point_idx = np.concatenate(points)
+    row_idx = np.concatenate(rows)
+    t = np.clip(np.concatenate(starts), 0.0, t_max)
+    lo, hi = np.clip(t - dt, 0.0, t_max), np.clip(t + dt, 0.0, t_max)
+    picks = np.arange(t.size)
+    best_value = np.zeros(t.size)
+    best_time = t.copy()
+    for step_number in range(NEWTON_STEPS + 1):
+        derivatives = _exact_at(block, consts, row_idx, t, 0, 5)
+        y, dy, ddy = (derivatives[order + d, point_idx, picks] for d in range(3))
+        better = np.abs(y) > best_value
+        best_value = np.where(better, np.abs(y), best_value)
+        best_time = np.where(better, t, best_time)
+        # a maximum of |y| needs y'' of the opposite sign to y
+        step = np.where(y * ddy < 0, -dy / np.where(ddy != 0, ddy, 1.0), 0.0)
+        step = np.clip(step, -0.5 * dt, 0.5 * dt)
+        if step_number == NEWTON_STEPS or np.all(np.abs(step) < 1e-10 * dt):
+            break
+        t = np.clip(t + step, lo, hi)
+    event_times = block["positions"][None, :] / block["speeds"][:, None]  # (n_speeds, n_events)
+    # events inside a sample interval that may hold the maximum (either response, any point)
+    event_rows, event_index = np.nonzero(np.ones(event_times.shape, dtype=bool))
+    before = np.minimum(np.floor(event_times.ravel() / dt + 1e-9).astype(np.int64), n_samples - 2)
+    keep = np.zeros(before.size, dtype=bool)
+    for kind_index, kind in enumerate(("displacement", "acceleration")):
+        sampled = np.abs(block[kind])
+        high = np.maximum(sampled[:, event_rows, before], sampled[:, event_rows, before + 1])
+        keep |= np.any(high >= (1.0 - CANDIDATE_MARGIN) * peaks[kind_index][:, event_rows], axis=0)
+    event_rows, at_time = event_rows[keep], event_times.ravel()[keep]
+    at_events = _exact_at(block, consts, event_rows, at_time, 0, 3)
+    results = []
+    for kind_index, kind in enumerate(("displacement", "acceleration")):
+        mine = order == _ORDER[kind]
+        values = np.concatenate([best_value[mine], np.abs(at_events[_ORDER[kind]]).ravel()])
+        times = np.concatenate([best_time[mine], np.tile(at_time, n_points)])
+        p = np.concatenate([point_idx[mine], np.repeat(np.arange(n_points), event_rows.size)])
+        r = np.concatenate([row_idx[mine], np.tile(event_rows, n_points)])
+        maximum = peaks[kind_index].copy()
+        when = np.zeros_like(maximum)
+        ascending = np.argsort(values, kind="stable")
+        p, r, values, times = p[ascending], r[ascending], values[ascending], times[ascending]
+        maximum[p, r] = np.maximum(values, maximum[p, r])
+        when[p, r] = times
+        results.append((maximum, when))
+    return results
 
 
 def _free_vibration_maxima(block, consts, kind, maximum, when):
@@ -351,6 +399,22 @@ def _free_vibration_maxima(block, consts, kind, maximum, when):
     return maximum, when, complete
 
 
+def _speed_blocks(speeds: np.ndarray, crossing_length: float, dt: float) -> list[np.ndarray]:
+    """Indices of speeds, slowest first, in groups that share one time grid.
+
+    A group holds up to SPEED_BLOCK speeds and at most BLOCK_SAMPLES samples in all on the grid
+    of its slowest speed, which bounds memory for slow, long crossings.
+    """
+    order = np.argsort(speeds)
+    blocks, start = [], 0
+    while start < order.size:
+        samples = crossing_length / speeds[order[start]] / dt
+        size = int(max(1, min(SPEED_BLOCK, BLOCK_SAMPLES // max(samples, 1.0))))
+        blocks.append(order[start : start + size])
+        start += size
+    return blocks
+
+
 def sweep(
     beam: SimplySupportedBeam,
     train: AxleTrain,
@@ -385,13 +449,11 @@ def sweep(
     shape = (points.size, speeds.size)
     out = {k: np.zeros(shape) for k in ("dmax", "dtime", "amax", "atime")}
     complete = np.ones(speeds.size, dtype=bool)
-    order = np.argsort(speeds)
-    for start in range(0, speeds.size, SPEED_BLOCK):
-        idx = order[start : start + SPEED_BLOCK]
+    for idx in _speed_blocks(speeds, train.length + beam.span, dt):
         consts = _mode_constants(model, speeds[idx])
         block = _block(model, train, speeds[idx], points, dt, consts)
-        for kind, vkey, tkey in (("displacement", "dmax", "dtime"), ("acceleration", "amax", "atime")):
-            maximum, when = _refined_maxima(block, consts, kind)
+        refined = _refined_maxima(block, consts)
+        for (maximum, when), (kind, vkey, tkey) in zip(refined, (("displacement", "dmax", "dtime"), ("acceleration", "amax", "atime"))):
             maximum, when, done = _free_vibration_maxima(block, consts, kind, maximum, when)
             out[vkey][:, idx] = maximum
             out[tkey][:, idx] = when

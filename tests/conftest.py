@@ -1,0 +1,43 @@
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLES = sorted(p.parent for p in (ROOT / "examples").glob("*/bridge.toml"))
+
+
+@pytest.fixture
+def write_toml(tmp_path):
+    """Write a bridge.toml from text and return its path."""
+
+    def write(text: str, name: str = "bridge.toml") -> Path:
+        path = tmp_path / name
+        path.write_text(text, encoding="utf-8")
+        return path
+
+    return write
+
+
+MINIMAL = """
+[project]
+name = "Test bridge"
+[bridge]
+type = "simply_supported"
+span = "20 m"
+mass_per_length = "15 t/m"
+natural_frequency = "5 Hz"
+material = "prestressed_concrete"
+damping = "1 %"
+[track]
+type = "ballasted"
+[line]
+max_speed = "300 km/h"
+[analysis]
+method = "moving_load"
+speed_min = "200 km/h"
+speed_max = "300 km/h"
+speed_step = "10 km/h"
+[trains]
+use = ["HSLM-A1"]
+"""
