@@ -11,6 +11,7 @@ from pathlib import Path
 
 import click
 from rich.console import Console
+from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
@@ -33,7 +34,8 @@ def _print_table(console: Console, rows: list[dict], overall: str) -> None:
     for r in rows:
         governing = r["governing"] + (f" ({r['reason']})" if r["reason"] else "")
         mark = " [verify]" if r["confidence"] == "verify" else ""
-        table.add_row(r["title"] + mark, r["clause"], r["value"], r["limit"], r["utilisation"], f"[{_STATUS_STYLE[r['status']]}]{r['status']}[/]", governing)
+        cells = [escape(r["title"] + mark), escape(r["clause"]), escape(r["value"]), escape(r["limit"]), r["utilisation"]]
+        table.add_row(*cells, f"[{_STATUS_STYLE[r['status']]}]{r['status']}[/]", escape(governing))
     console.print(table)
     style = {"PASS": "bold green", "FAIL": "bold red"}.get(overall, "bold yellow")
     console.print(f"Verdict: [{style}]{overall}[/]")
@@ -54,13 +56,14 @@ def check(bridge_toml: Path, out_dir: Path | None, json_path: Path | None, no_pd
         rule_sets = load_rule_sets(shipped_rule_files())
     except InputError as exc:
         for problem in exc.problems:
-            err.print(f"[bold red]error:[/] {problem}", highlight=False, markup=True, soft_wrap=True)
+            err.print(f"[bold red]error:[/] {escape(str(problem))}", highlight=False, soft_wrap=True)
         sys.exit(EXIT_BAD_INPUT)
     except RuleFileError as exc:
-        err.print(f"[bold red]error:[/] {exc}", highlight=False, soft_wrap=True)
+        err.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
         sys.exit(EXIT_BAD_INPUT)
     for setting in case.defaults_applied:
-        err.print(f"default: {setting.key} = {setting.text}" + (f" ({setting.note})" if setting.note else ""), highlight=False, soft_wrap=True)
+        text = f"default: {setting.key} = {setting.text}" + (f" ({setting.note})" if setting.note else "")
+        err.print(escape(text), highlight=False, soft_wrap=True)
 
     with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total} trains"), TimeElapsedColumn(), console=err, transient=True) as progress:
         task = progress.add_task("moving-load sweep", total=len(case.trains))
@@ -73,11 +76,11 @@ def check(bridge_toml: Path, out_dir: Path | None, json_path: Path | None, no_pd
     overall = verdict(checks)
     _print_table(out, report_context.check_rows(checks), overall)
     for note in result.notes:
-        err.print(f"[yellow]note:[/] {note}", highlight=False, soft_wrap=True)
+        err.print(f"[yellow]note:[/] {escape(note)}", highlight=False, soft_wrap=True)
 
     if json_path is not None:
         results_json.write(result, checks, json_path)
-        err.print(f"JSON written: {json_path}", highlight=False, soft_wrap=True)
+        err.print(escape(f"JSON written: {json_path}"), highlight=False, soft_wrap=True)
     if not no_pdf:
         from eurocheck.report import render
 
@@ -85,7 +88,7 @@ def check(bridge_toml: Path, out_dir: Path | None, json_path: Path | None, no_pd
         folder.mkdir(parents=True, exist_ok=True)
         pdf_path = folder / f"{bridge_toml.stem}-report.pdf"
         render.write_pdf(render.render_html(report_context.build(result, checks, rule_sets)), pdf_path)
-        err.print(f"PDF written: {pdf_path}", highlight=False, soft_wrap=True)
+        err.print(escape(f"PDF written: {pdf_path}"), highlight=False, soft_wrap=True)
     sys.exit(EXIT_PASS if overall == "PASS" else EXIT_NOT_PASSED)
 
 

@@ -1,0 +1,3 @@
+from eurocheck.cli import main
+
+main()
