@@ -11,11 +11,12 @@ and the modal response is an exact sum of two families of complex exponentials:
 
 where events are axle entries (g = P) and exits (g = -(-1)^j P), C_j is the steady-state
 amplitude, B_j the free-vibration amplitude that starts each axle from rest (and keeps the
-state continuous when it leaves), and lambda_j = -zeta omega + i omega_d. On a uniform time
-grid both sums obey first-order recursions with constant coefficients, evaluated with
-scipy.signal.lfilter (homogeneous part) and a cumulative sum (forced part): the responses at
-the samples are exact, without a time-stepping error. Peaks between samples are found by
-evaluating the same closed form exactly on a fine grid around every candidate sample.
+state continuous when it leaves), and lambda_j = -zeta omega + i omega_d. Between events each
+sum is a constant times one exponential, so it is computed per event and spread over a uniform
+time grid: the sampled responses are exact, without a time-stepping error. The maxima between
+samples are then found exactly: Newton's method on the closed form's derivative from every
+sampled peak that can hold the maximum, and the closed form at every axle event, where the
+response has a kink.
 
 The free vibration after the last axle leaves is followed until the remaining modal amplitudes
 can no longer reach the maximum already found.
@@ -26,7 +27,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import lfilter
 
 from eurocheck.bridges.simply_supported import SimplySupportedBeam
 from eurocheck.trains.axles import AxleTrain
@@ -43,6 +43,8 @@ NEWTON_STEPS = 4
 MAX_FREE_VIBRATION_PERIODS = 50
 #: Speeds processed together on one time grid, and the most samples such a group may hold.
 SPEED_BLOCK = 64
+#: Speeds whose grid values are formed together (small enough for the arrays to stay in cache).
+CHUNK_ROWS = 8
 BLOCK_SAMPLES = 1_500_000
 #: Largest growth exp(|Re(rate)| t) inside one segment of an exponential scan: sums of
 #: deposits referred to a segment start then lose at most exp(5) * eps of precision.
@@ -152,25 +154,63 @@ def _active_modes(beam: SimplySupportedBeam, points: np.ndarray) -> np.ndarray:
     return np.any(np.abs(beam.shapes(points)) > 1e-9, axis=0)
 
 
-def _exponential_scan(rate, event_times, amplitudes, dt, n_samples):
-    """w[r, n] = sum over events with t_e <= n dt of A[r, e] exp(rate[r] (n dt - t_e)).
+@dataclass(frozen=True)
+class _Steps:
+    """w[r, n] = values[r, k] exp(rate[r] (n dt - T_s)) for at[r, k] <= n < at[r, k + 1].
+
+    T_s = s seg_len dt is the start of the segment s = n // seg_len that holds sample n; the
+    breakpoints `at` are the segment starts and the samples that follow each event.
+    """
+
+    rate: np.ndarray  # (n_rows,) complex [1/s]
+    at: np.ndarray  # (n_rows, n_breaks) sample indices, ascending
+    values: np.ndarray  # (n_rows, n_breaks) complex
+    seg_len: int
+    n_seg: int
+    dt: float
+
+    def counts(self) -> np.ndarray:
+        end = np.full((self.at.shape[0], 1), self.n_seg * self.seg_len)
+        return np.diff(np.concatenate([self.at, end], axis=1), axis=1)
+
+    def local(self, factor: complex | np.ndarray = 1.0) -> np.ndarray:
+        """factor * exp(rate (n dt - T_s)) over one segment: (n_rows or 1, 1, seg_len)."""
+        uniform = bool(np.all(self.rate == self.rate[0]))
+        rate = self.rate[:1] if uniform else self.rate
+        return (np.asarray(factor)[..., None] * np.exp(np.outer(rate, self.dt * np.arange(self.seg_len))))[:, None, :]
+
+    def state(self, rows: np.ndarray, samples: np.ndarray) -> np.ndarray:
+        """w at (rows, samples), complex."""
+        n_breaks = self.at.shape[1]
+        span = self.n_seg * self.seg_len
+        flat_at = (self.at + span * np.arange(self.at.shape[0])[:, None]).ravel()
+        k = np.searchsorted(flat_at, samples + span * rows, side="right") - 1
+        since = (samples - (samples // self.seg_len) * self.seg_len) * self.dt
+        return self.values.ravel()[k] * np.exp(self.rate[rows] * since) if n_breaks else np.zeros(samples.size, complex)
+
+
+def segment_length(rates: np.ndarray, dt: float, n_samples: int) -> int:
+    """Samples per segment: exp(rate t) within a segment stays within exp(+-_SEGMENT_GROWTH)."""
+    decay = float(np.abs(np.asarray(rates).real).max()) * dt
+    seg_len = 256 if decay == 0.0 else int(max(64, min(256, _SEGMENT_GROWTH / decay)))  # 256: small tables
+    return min(seg_len, n_samples)
+
+
+def _exponential_sums(rate, event_times, amplitudes, dt, n_samples, seg_len) -> _Steps:
+    """w[r, n] = sum over events with t_e <= n dt of A[r, e] exp(rate[r] (n dt - t_e)), as steps.
 
     Between two events (or segment starts) the sum referred to the start of its segment is
-    constant, so it is computed once per event from small arrays and spread over the samples
-    with np.repeat; the samples then only need the factor exp(rate (t_n - T_segment)).
-    Segments keep that factor and the referred deposits within exp(+-_SEGMENT_GROWTH), and the
-    carry from segment to segment is propagated exactly.
+    constant, so it is computed once per event from small arrays; the samples then only need the
+    factor exp(rate (t_n - T_segment)). Segments keep that factor and the referred deposits
+    within exp(+-_SEGMENT_GROWTH), and the carry from segment to segment is exact.
 
     Args:
         rate: (n_rows,) complex rates [1/s], Re(rate) <= 0.
         event_times: (n_rows, n_events) [s], ascending along each row.
         amplitudes: (n_rows, n_events) complex.
-        dt: grid step [s]; n_samples: grid length.
+        dt: grid step [s]; n_samples: grid length; seg_len: from `segment_length`.
     """
     n_rows, n_events = event_times.shape
-    decay = float(np.abs(rate.real).max()) * dt
-    seg_len = 256 if decay == 0.0 else int(max(64, _SEGMENT_GROWTH / decay))
-    seg_len = min(seg_len, n_samples)
     n_seg = -(-n_samples // seg_len)
     sample = np.ceil(event_times / dt - 1e-9).astype(np.int64)
     segment = sample // seg_len
@@ -190,54 +230,108 @@ def _exponential_scan(rate, event_times, amplitudes, dt, n_samples):
     after_event = np.take_along_axis(carry - before_segment, segment, axis=1) + np.cumsum(deposits, axis=1)
     # breakpoints: segment starts (first when they share a sample with an event), then events
     starts = np.broadcast_to(np.arange(n_seg) * seg_len, (n_rows, n_seg))
-    keys = np.concatenate([2 * starts, 2 * sample + 1], axis=1)
-    order = np.argsort(keys, axis=1, kind="stable")
+    order = np.argsort(np.concatenate([2 * starts, 2 * sample + 1], axis=1), axis=1, kind="stable")
     values = np.take_along_axis(np.concatenate([carry, after_event], axis=1), order, axis=1)
     at = np.take_along_axis(np.concatenate([starts, sample], axis=1), order, axis=1)
-    counts = np.diff(np.concatenate([at, np.full((n_rows, 1), n_seg * seg_len)], axis=1), axis=1)
-    w = np.repeat(values.ravel(), counts.ravel()).reshape(n_rows, n_seg, seg_len)
-    uniform = bool(np.all(rate == rate[0]))
-    w *= np.exp(np.outer(rate[:1] if uniform else rate, dt * np.arange(seg_len)))[:, None, :]
-    return w.reshape(n_rows, n_seg * seg_len)[:, :n_samples]
+    return _Steps(rate, at, values, seg_len, n_seg, dt)
 
 
-def _block(beam, train, speeds, points, dt, consts):
-    """Exact sampled response of one train at a block of speeds sharing one grid."""
-    phi = beam.shapes(points)  # (n_points, n_modes)
+def _block(beam, train, speeds, dt, consts, points):
+    """The exponential sums (as steps) of one train at a block of speeds sharing one grid."""
     positions, weights = _events(train, beam.span, consts.exit_sign)
     times = positions[None, :] / speeds[:, None]  # (n_speeds, n_events)
     period = 1.0 / float(beam.frequencies.min())
     n_samples = int(np.ceil((times[:, -1].max() + period) / dt)) + 2
-    n_modes = consts.pole.size
-    forced = np.empty((n_modes, speeds.size, n_samples), dtype=complex)
-    free = np.empty_like(forced)
-    displacement = np.zeros((points.size, speeds.size, n_samples))
-    acceleration = np.zeros_like(displacement)
-    for m in range(n_modes):
-        Omega = consts.omega_force[:, m]
+    n_rows = speeds.size
+    seg_len = segment_length(consts.pole, dt, n_samples)
+    forced, free = [], []
+    for m in range(consts.pole.size):
         g = weights[m][None, :]
-        forced[m] = _exponential_scan(1j * Omega, times, g * consts.forced_amplitude[:, m][:, None], dt, n_samples)
-        free[m] = _exponential_scan(
-            np.full(speeds.size, consts.pole[m]), times, g * consts.free_amplitude[:, m][:, None], dt, n_samples
-        )
-        q = forced[m].real + free[m].real
-        qdd = (-(Omega**2))[:, None] * forced[m].real + (consts.pole[m] ** 2 * free[m]).real
-        for p in np.nonzero(phi[:, m])[0]:
-            displacement[p] += phi[p, m] * q
-            acceleration[p] += phi[p, m] * qdd
+        forced.append(_exponential_sums(1j * consts.omega_force[:, m], times, g * consts.forced_amplitude[:, m][:, None], dt, n_samples, seg_len))
+        free.append(_exponential_sums(np.full(n_rows, consts.pole[m]), times, g * consts.free_amplitude[:, m][:, None], dt, n_samples, seg_len))
     return {
-        "t": dt * np.arange(n_samples),
+        "counts": forced[0].counts(),  # breakpoints are shared by every sum of the block
+        "forced_local": [f.local()[:, 0, :] for f in forced],  # (n_rows, seg_len)
+        "free_local": [f.local()[0, 0, :] for f in free],  # (seg_len,)
+        "n_samples": n_samples,
+        "period": period,
+        "seg_len": seg_len,
         "dt": dt,
         "speeds": speeds,
         "positions": positions,
         "weights": weights,
         "last_exit": times[:, -1],
-        "displacement": displacement,
-        "acceleration": acceleration,
         "forced": forced,
         "free": free,
-        "phi": phi,
+        "phi": beam.shapes(points),  # (n_points, n_modes)
     }
+
+
+def _grid(block, consts, rows: slice, n_samples: int):
+    """Sampled displacement and acceleration of `rows` on the first `n_samples` samples of the
+    block's grid, each (n_points, n_rows, n_samples)."""
+    n, seg_len, phi = rows.stop - rows.start, block["seg_len"], block["phi"]
+    displacement = np.zeros((phi.shape[0], n, n_samples))
+    acceleration = np.zeros_like(displacement)
+    padded = -(-n_samples // seg_len) * seg_len
+    ends = np.minimum(np.cumsum(block["counts"][rows], axis=1), padded)
+    repeat = np.diff(np.concatenate([np.zeros((n, 1), dtype=ends.dtype), ends], axis=1), axis=1).ravel()
+    for m in range(consts.pole.size):
+        forced, free = block["forced"][m], block["free"][m]
+        F = np.repeat(forced.values[rows].ravel(), repeat).reshape(n, -1, seg_len)
+        F *= block["forced_local"][m][rows][:, None, :]
+        H = np.repeat(free.values[rows].ravel(), repeat).reshape(n, -1, seg_len)
+        H *= block["free_local"][m]
+        F = F.reshape(n, -1)[:, :n_samples]
+        H = H.reshape(n, -1)[:, :n_samples]
+        lam2 = consts.pole[m] ** 2
+        q = F.real + H.real
+        qdd = (-(consts.omega_force[rows, m] ** 2))[:, None] * F.real
+        qdd += lam2.real * H.real
+        qdd -= lam2.imag * H.imag
+        for p in np.nonzero(phi[:, m])[0]:
+            displacement[p] += phi[p, m] * q
+            acceleration[p] += phi[p, m] * qdd
+    return displacement, acceleration
+
+
+def _sampled_candidates(block, consts):
+    """Grid maxima and the places where the exact maximum may lie, chunk by chunk.
+
+    Returns, for displacement and acceleration, the sampled maximum per (point, speed), the
+    candidate peaks (point, row, sample) within CANDIDATE_MARGIN of it, and a flag per axle
+    event telling whether the samples around it come within that margin. The grid of a chunk
+    of CHUNK_ROWS speeds is formed, read and dropped while it is in cache.
+    """
+    n_rows, dt = block["speeds"].size, block["dt"]
+    event_times = block["positions"][None, :] / block["speeds"][:, None]
+    before = np.minimum(np.floor(event_times / dt + 1e-9).astype(np.int64), block["n_samples"] - 2)
+    n_points = block["phi"].shape[0]
+    peaks = [np.zeros((n_points, n_rows)) for _ in range(2)]
+    candidates = [[], []]
+    near_events = np.zeros(event_times.shape, dtype=bool)
+    grid_end = np.zeros(n_rows, dtype=np.int64)
+    for lo in range(0, n_rows, CHUNK_ROWS):
+        rows = slice(lo, min(lo + CHUNK_ROWS, n_rows))
+        # each chunk's own grid: one fundamental period past its slowest last axle
+        n_samples = min(block["n_samples"], int(np.ceil((block["last_exit"][rows].max() + block["period"]) / dt)) + 2)
+        grid_end[rows] = n_samples - 1
+        for k, sampled in enumerate(_grid(block, consts, rows, n_samples)):
+            np.abs(sampled, out=sampled)
+            sampled[:, :, 0] = sampled[:, :, -1] = 0.0  # zero at rest; keeps neighbours in range
+            peak = sampled.max(axis=2)
+            peaks[k][:, rows] = peak
+            threshold = (1.0 - CANDIDATE_MARGIN) * peak[:, :, None]
+            p, r, n = np.nonzero(sampled >= threshold)
+            value = sampled[p, r, n]
+            local_max = (value >= sampled[p, r, n - 1]) & (value >= sampled[p, r, n + 1]) & (value > 0)
+            candidates[k].append((p[local_max], r[local_max] + lo, n[local_max]))
+            b = before[rows]
+            chunk_rows = np.arange(b.shape[0])[:, None]
+            high = np.maximum(sampled[:, chunk_rows, b], sampled[:, chunk_rows, b + 1])  # (n_points, n, n_events)
+            near_events[rows] |= np.any(high >= threshold, axis=0)
+    merged = [tuple(np.concatenate(parts) for parts in zip(*c)) for c in candidates]
+    return peaks, merged, near_events, grid_end
 
 
 _ORDER = {"displacement": 0, "acceleration": 2}
@@ -251,7 +345,7 @@ def _exact_at(block, consts, rows, query_times, order, count=1):
     the forced part carry (i Omega)^k, of the free part lambda^k.
     """
     dt = block["dt"]
-    n_samples = block["t"].size
+    n_samples = block["n_samples"]
     base = np.clip(np.floor(query_times / dt + 1e-9).astype(np.int64), 0, n_samples - 1)
     since = query_times - base * dt
     speeds = block["speeds"][rows]
@@ -264,8 +358,8 @@ def _exact_at(block, consts, rows, query_times, order, count=1):
     for m in range(consts.pole.size):
         Omega = consts.omega_force[rows, m]
         pole = consts.pole[m]
-        forced = block["forced"][m, rows, base] * np.exp(1j * Omega * since)
-        free = block["free"][m, rows, base] * np.exp(pole * since)
+        forced = block["forced"][m].state(rows, base) * np.exp(1j * Omega * since)
+        free = block["free"][m].state(rows, base) * np.exp(pole * since)
         for k in range(extra):
             e = np.minimum(first + k, positions.size - 1)
             present = (first + k) < last
@@ -284,24 +378,17 @@ def _refined_maxima(block, consts):
 
     Candidates are the sampled local maxima of |response| within CANDIDATE_MARGIN of the sampled
     maximum. Each is refined by Newton's method on the exact derivative of the closed form, and
-    the response is also evaluated at every axle event, where the next derivative jumps and a
-    maximum can sit on the kink.
-    Both responses share the exact evaluations (derivatives 0 to 4 of the displacement).
+    the response is also evaluated at the axle events near high samples: the next derivative
+    jumps there and a maximum can sit on the kink. Both responses share the exact evaluations
+    (derivatives 0 to 4 of the displacement).
     """
     dt = block["dt"]
-    n_points, n_speeds, n_samples = block["displacement"].shape
-    t_max = (n_samples - 1) * dt
+    n_points = block["phi"].shape[0]
     event_times = block["positions"][None, :] / block["speeds"][:, None]  # (n_speeds, n_events)
-    peaks, kinds, points, rows, starts = [], [], [], [], []
-    for kind in ("displacement", "acceleration"):
-        sampled = np.abs(block[kind])
-        peak = sampled.max(axis=2)
-        inner = sampled[:, :, 1:-1]
-        is_candidate = (
-            (inner >= sampled[:, :, :-2]) & (inner >= sampled[:, :, 2:]) & (inner >= (1.0 - CANDIDATE_MARGIN) * peak[:, :, None])
-        )
-        p, r, n = np.nonzero(is_candidate)
-        t0 = (n + 1) * dt
+    peaks, sampled_peaks, near_events, grid_end = _sampled_candidates(block, consts)
+    kinds, points, rows, starts = [], [], [], []
+    for kind, (p, r, n) in zip(("displacement", "acceleration"), sampled_peaks):
+        t0 = n * dt
         # Newton from the sample, and from both sides of any event within the interval, whose
         # kink would stop an iteration started across it
         kth = np.searchsorted(block["positions"], (t0 - dt) * block["speeds"][r])
@@ -314,10 +401,10 @@ def _refined_maxima(block, consts):
             points.append(p[chosen])
             rows.append(r[chosen])
             starts.append(start[chosen])
-        peaks.append(peak)
     order = np.concatenate(kinds)
     point_idx = np.concatenate(points)
     row_idx = np.concatenate(rows)
+    t_max = grid_end[row_idx] * dt
     t = np.clip(np.concatenate(starts), 0.0, t_max)
     lo, hi = np.clip(t - dt, 0.0, t_max), np.clip(t + dt, 0.0, t_max)
     picks = np.arange(t.size)
@@ -335,16 +422,8 @@ def _refined_maxima(block, consts):
         if step_number == NEWTON_STEPS or np.all(np.abs(step) < 1e-10 * dt):
             break
         t = np.clip(t + step, lo, hi)
-    event_times = block["positions"][None, :] / block["speeds"][:, None]  # (n_speeds, n_events)
-    # events inside a sample interval that may hold the maximum (either response, any point)
-    event_rows, event_index = np.nonzero(np.ones(event_times.shape, dtype=bool))
-    before = np.minimum(np.floor(event_times.ravel() / dt + 1e-9).astype(np.int64), n_samples - 2)
-    keep = np.zeros(before.size, dtype=bool)
-    for kind_index, kind in enumerate(("displacement", "acceleration")):
-        sampled = np.abs(block[kind])
-        high = np.maximum(sampled[:, event_rows, before], sampled[:, event_rows, before + 1])
-        keep |= np.any(high >= (1.0 - CANDIDATE_MARGIN) * peaks[kind_index][:, event_rows], axis=0)
-    event_rows, at_time = event_rows[keep], event_times.ravel()[keep]
+    event_rows, event_index = np.nonzero(near_events)
+    at_time = event_times[event_rows, event_index]
     at_events = _exact_at(block, consts, event_rows, at_time, 0, 3)
     results = []
     for kind_index, kind in enumerate(("displacement", "acceleration")):
@@ -360,21 +439,24 @@ def _refined_maxima(block, consts):
         maximum[p, r] = np.maximum(values, maximum[p, r])
         when[p, r] = times
         results.append((maximum, when))
-    return results
+    return results, grid_end
 
 
-def _free_vibration_maxima(block, consts, kind, maximum, when):
+def _free_vibration_maxima(block, consts, kind, maximum, when, grid_end):
     """Follow the free vibration past the grid while its amplitude can exceed the maximum.
 
     After the grid every axle has left, so each mode is the pure exponential
     w_h(t_end) exp(lambda (t - t_end)); sum_j |phi_j| |lambda_j|^k |w_h,j| exp(-zeta_j omega_j s)
     bounds |response| from t_end + s on, which ends the search rigorously.
     """
-    t = block["t"]
+    t_end = grid_end * block["dt"]  # per speed
     # sampled without refinement, so 16 times finer: a crest is missed by < 1 - cos(pi/128)
     dt = block["dt"] / 16.0
     phi = block["phi"]
-    state = block["free"][:, :, -1] + block["forced"][:, :, -1]  # (n_modes, n_speeds); forced is ~0 here
+    last = grid_end
+    rows_all = np.arange(maximum.shape[1])
+    # (n_modes, n_speeds); the forced part is ~0 once every axle has left
+    state = np.array([block["free"][m].state(rows_all, last) + block["forced"][m].state(rows_all, last) for m in range(consts.pole.size)])
     weight = np.ones_like(consts.pole) if kind == "displacement" else consts.pole**2
     period = 2.0 * np.pi / np.abs(consts.pole).min()
     steps = np.arange(1, int(np.ceil(period / dt)) + 1) * dt
@@ -391,7 +473,7 @@ def _free_vibration_maxima(block, consts, kind, maximum, when):
         values = np.abs(np.einsum("pm,msn->psn", phi, modal))
         peak = values.max(axis=2)
         improved = peak > maximum[:, open_rows]
-        arg_time = t[-1] + elapsed + steps[values.argmax(axis=2)]
+        arg_time = t_end[open_rows] + elapsed + steps[values.argmax(axis=2)]
         maximum[:, open_rows] = np.where(improved, peak, maximum[:, open_rows])
         when[:, open_rows] = np.where(improved, arg_time, when[:, open_rows])
     complete = np.ones(maximum.shape[1], dtype=bool)
@@ -451,10 +533,10 @@ def sweep(
     complete = np.ones(speeds.size, dtype=bool)
     for idx in _speed_blocks(speeds, train.length + beam.span, dt):
         consts = _mode_constants(model, speeds[idx])
-        block = _block(model, train, speeds[idx], points, dt, consts)
-        refined = _refined_maxima(block, consts)
+        block = _block(model, train, speeds[idx], dt, consts, points)
+        refined, grid_end = _refined_maxima(block, consts)
         for (maximum, when), (kind, vkey, tkey) in zip(refined, (("displacement", "dmax", "dtime"), ("acceleration", "amax", "atime"))):
-            maximum, when, done = _free_vibration_maxima(block, consts, kind, maximum, when)
+            maximum, when, done = _free_vibration_maxima(block, consts, kind, maximum, when, grid_end)
             out[vkey][:, idx] = maximum
             out[tkey][:, idx] = when
             complete[idx] &= done
@@ -483,13 +565,14 @@ def time_history(
     speeds = np.array([float(speed)])
     dt = time_step if time_step is not None else time_step_for(beam, float(speed))
     consts = _mode_constants(beam, speeds)
-    block = _block(beam, train, speeds, points, dt, consts)
+    block = _block(beam, train, speeds, dt, consts, points)
+    displacement, acceleration = _grid(block, consts, slice(0, 1), block["n_samples"])
     return TimeHistory(
         train=train.name,
         speed=float(speed),
         points=points,
-        time=block["t"],
-        displacement=block["displacement"][:, 0, :].T,
-        acceleration=block["acceleration"][:, 0, :].T,
+        time=dt * np.arange(block["n_samples"]),
+        displacement=displacement[:, 0, :].T,
+        acceleration=acceleration[:, 0, :].T,
         last_axle_exit=float(block["last_exit"][0]),
     )
