@@ -41,9 +41,11 @@ def test_installed_wheel_runs_an_example_outside_the_repository(wheel, tmp_path)
     subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True)
     python = venv / "bin" / "python"
     site = Path(subprocess.check_output([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"], text=True).strip())
+    subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install", "--no-deps", "--no-index", "-q", str(wheel)], check=True)
+    # only now, so that pip does not see this environment's eurocheck as already installed;
+    # the venv's own site-packages stays first on sys.path
     dependencies = {sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]}
     (site / "dependencies.pth").write_text("\n".join(sorted(dependencies)) + "\n")
-    subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install", "--no-deps", "--no-index", "-q", str(wheel)], check=True)
     work = tmp_path / "elsewhere"
     work.mkdir()
     example = (ROOT / "examples" / "viaduct-25m" / "bridge.toml").read_text()
