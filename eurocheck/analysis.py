@@ -15,7 +15,7 @@ from eurocheck.bridges.simply_supported import (
 )
 from eurocheck.codes import en1991_2
 from eurocheck.config.loader import Case, Damping
-from eurocheck.solver.moving_load import SweepResult, TimeHistory, sweep, time_history
+from eurocheck.solver.moving_load import SweepResult, TimeHistory, sweep, time_history, time_step_for
 from eurocheck.solver.static import StaticMaximum, lm71_deflection, train_static_maxima
 from eurocheck.trains.axles import AxleTrain
 
@@ -169,10 +169,11 @@ def run(case: Case, progress: Callable[[str], None] | None = None) -> AnalysisRe
     histories = {}
     acc = max(responses, key=lambda r: r.sweep.acceleration_max.max())
     i, _ = np.unravel_index(np.argmax(acc.sweep.acceleration_max), acc.sweep.acceleration_max.shape)
-    histories["deck_acceleration_z"] = time_history(beam, acc.train, acc.sweep.speeds[i], points)
+    # four times the solver's sampling: smooth curves in the report
+    histories["deck_acceleration_z"] = time_history(beam, acc.train, acc.sweep.speeds[i], points, time_step_for(beam, acc.sweep.speeds[i]) / 4)
     dis = max(responses, key=lambda r: r.sweep.displacement_max.max())
     i, _ = np.unravel_index(np.argmax(dis.sweep.displacement_max), dis.sweep.displacement_max.shape)
-    histories["deck_displacement_z"] = time_history(beam, dis.train, dis.sweep.speeds[i], points)
+    histories["deck_displacement_z"] = time_history(beam, dis.train, dis.sweep.speeds[i], points, time_step_for(beam, dis.sweep.speeds[i]) / 4)
     return AnalysisResult(
         case=case,
         beam=beam,

@@ -39,6 +39,7 @@ def _problems(write_toml, text):
         (('type = "ballasted"', 'type = "gravel"'), "track.type", "'ballasted'", "'gravel'"),
         (('max_speed = "300 km/h"', 'max_speed = "300 kN"'), "line.max_speed", "a speed such as", "which is a force"),
         (('use = ["HSLM-A1"]', 'use = []'), "trains", "at least one train", "no [[trains.custom]]"),
+        (('use = ["HSLM-A1"]', 'use = ["HSLM-A1", "HSLM-A1"]'), "trains.use[1]", "each train named once", "'HSLM-A1' again"),
     ],
 )
 def test_user_mistakes(write_toml, change, key, expected, found):

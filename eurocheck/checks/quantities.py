@@ -52,7 +52,7 @@ def _sweep_records(result: AnalysisResult, attribute: str) -> list[Record]:
 
 def _lm71_records(result: AnalysisResult) -> list[Record]:
     lm71 = result.lm71
-    return [Record(lm71.deflection, f"LM71 x alpha ({lm71.alpha:g}) x {lm71.Phi_name} ({lm71.Phi:.3f})", None, lm71.basic.x)]
+    return [Record(lm71.deflection, f"α·{lm71.Phi_name.replace('Phi', 'Φ')}·LM71 (α = {lm71.alpha:g}, {lm71.Phi_name.replace('Phi', 'Φ')} = {lm71.Phi:.3f})", None, lm71.basic.x)]
 
 
 QUANTITIES: dict[str, ResponseQuantity] = {

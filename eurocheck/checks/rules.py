@@ -68,6 +68,7 @@ class Rule:
     statistic: str
     comparator: str
     limit_text: str
+    limit_is_expression: bool
     limit: expressions.Expression
     display_unit: str
     applies_when: dict[str, tuple[str, ...]]
@@ -202,6 +203,7 @@ def _parse_rule(path: Path, index: int, raw: dict, head: dict) -> Rule:
         statistic=statistic,
         comparator=raw["comparator"],
         limit_text=text,
+        limit_is_expression="limit_expression" in raw,
         limit=limit,
         display_unit=display,
         applies_when=applies,

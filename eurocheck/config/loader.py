@@ -190,6 +190,9 @@ def _resolve(path: Path, digest: str, model: schema.BridgeInput, raw: dict) -> C
                 )
 
     use = list(tr.use) if tr.use is not None else list(HSLM_A_NAMES)
+    for i, train_name in enumerate(use):
+        if train_name in use[:i]:
+            problems.append(Problem(name, f"trains.use[{i}]", "each train named once", f"{train_name!r} again (first at trains.use[{use.index(train_name)}])"))
     trains = [hslm_a_train(n) for n in dict.fromkeys(use)]
     record("trains.use", ", ".join(dict.fromkeys(use)) if use else "(none)", tr.use is None, "all ten HSLM-A trains, EN 1991-2 Annex E" if tr.use is None else "")
     seen = set(HSLM_A_NAMES)

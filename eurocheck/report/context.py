@@ -67,7 +67,7 @@ def check_rows(checks: list[CheckResult]) -> list[dict]:
                 "title": c.rule.title,
                 "value": f"{_number(c.value)} {unit}".strip() if c.value is not None else "—",
                 "limit": f"{_number(c.limit)} {unit}".strip() if c.limit is not None else "—",
-                "limit_text": c.rule.limit_text,
+                "limit_text": c.rule.limit_text if c.rule.limit_is_expression else "",
                 "utilisation": f"{c.utilisation:.2f}" if c.utilisation is not None else "—",
                 "status": c.status,
                 "status_class": c.status.lower().replace(" ", "-"),

@@ -58,7 +58,7 @@ def envelope_figure(
     ax.set_xlabel("Train speed [km/h]")
     ax.set_ylabel(ylabel)
     ax.set_ylim(bottom=0)
-    ax.legend(fontsize=6.5, ncol=2, loc="upper left", frameon=False)
+    ax.legend(fontsize=6.5, ncol=4, loc="upper center", bbox_to_anchor=(0.5, -0.16), frameon=False)
     return _svg(fig)
 
 
@@ -67,7 +67,7 @@ def history_figure(time: np.ndarray, value: np.ndarray, ylabel: str, title: str,
     fig, ax = plt.subplots(figsize=(6.6, 2.6))
     ax.plot(time, value, color="#1f4e79", linewidth=0.6)
     ax.axvline(exit_time, color="grey", linestyle=":", linewidth=0.8)
-    ax.annotate("last axle leaves", (exit_time, ax.get_ylim()[1]), fontsize=6.5, ha="right", va="top", rotation=90, color="grey")
+    ax.annotate(" last axle leaves", (exit_time, 0.97), xycoords=("data", "axes fraction"), fontsize=6.5, ha="left", va="top", color="grey")
     if limit is not None:
         for sign in (1, -1):
             ax.axhline(sign * limit, color="#b00020", linestyle="--", linewidth=1.0)
