@@ -164,3 +164,15 @@ def test_even_modes_do_not_move_midspan_but_move_quarter_span():
     quarter = sweep(_beam(3, 0.01), hslm_a_train("HSLM-A2"), np.array([70.0]), np.array([L / 4]))
     quarter_odd = sweep(odd, hslm_a_train("HSLM-A2"), np.array([70.0]), np.array([L / 4]))
     assert quarter.acceleration_max[0, 0] != pytest.approx(quarter_odd.acceleration_max[0, 0], rel=1e-3)
+
+
+def test_axle_events_on_grid_samples():
+    """Axles that enter exactly on a sample (round speeds, spacings and steps) are counted once:
+    the maxima agree with a grid shifted off the events by 1e-7 of a step."""
+    beam = _beam(3, 0.01)
+    train = AxleTrain("round", np.array([0.0, 2.5, 5.0, 20.0, 22.5, 25.0]), np.full(6, 2e5))
+    speeds = np.array([50.0, 62.5, 100.0])
+    on = sweep(beam, train, speeds, np.array([L / 2, L / 4]), time_step=1e-3)
+    off = sweep(beam, train, speeds, np.array([L / 2, L / 4]), time_step=1e-3 * (1 + 1e-7))
+    np.testing.assert_allclose(on.acceleration_max, off.acceleration_max, rtol=1e-6)
+    np.testing.assert_allclose(on.displacement_max, off.displacement_max, rtol=1e-6)

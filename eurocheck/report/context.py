@@ -15,6 +15,7 @@ from eurocheck.checks.rules import RuleSet
 from eurocheck.codes import en1991_2
 from eurocheck.report import plots
 from eurocheck.solver.moving_load import SAMPLES_PER_PERIOD
+from eurocheck.trains.hslm import HSLM_A_TABLE
 from eurocheck.units import format_quantity, ureg
 
 CONFIDENCE_TEXT = {
@@ -116,13 +117,8 @@ def _train_rows(result: AnalysisResult) -> list[dict]:
 
 
 def _resonance_speeds(result: AnalysisResult, train) -> list[float]:
-    """v = n0 d / i for the regular spacing d of the train (the most frequent axle distance pattern).
-
-    For HSLM-A the spacing is the coach length D; for other trains the most common distance
-    between equivalent axles (first axle of successive bogie pairs) is not defined here, so none.
-    """
-    from eurocheck.trains.hslm import HSLM_A_TABLE
-
+    """v = n0 D / i, i = 1 ... 5, for the coach length D of an HSLM-A train [m/s]; none for others,
+    whose regular spacing is not defined here."""
     if train.name not in HSLM_A_TABLE:
         return []
     D = HSLM_A_TABLE[train.name][1]

@@ -36,16 +36,16 @@ SAMPLES_PER_PERIOD = 8
 #: Sampled peaks within this fraction of the sampled maximum are refined exactly. A sinusoid
 #: sampled SAMPLES_PER_PERIOD times per period loses at most 1 - cos(pi / 8) = 7.6 % at its
 #: crest; twice that keeps every interval that can hold the true maximum.
-CANDIDATE_MARGIN = 0.152
+CANDIDATE_MARGIN = 0.15
 #: Newton steps on the exact derivative when refining a sampled peak.
 NEWTON_STEPS = 4
 #: Longest free vibration followed after the last axle, in fundamental periods.
 MAX_FREE_VIBRATION_PERIODS = 50
 #: Speeds processed together on one time grid, and the most samples such a group may hold.
 SPEED_BLOCK = 64
+BLOCK_SAMPLES = 1_500_000
 #: Speeds whose grid values are formed together (small enough for the arrays to stay in cache).
 CHUNK_ROWS = 8
-BLOCK_SAMPLES = 1_500_000
 #: Largest growth exp(|Re(rate)| t) inside one segment of an exponential scan: sums of
 #: deposits referred to a segment start then lose at most exp(5) * eps of precision.
 _SEGMENT_GROWTH = 5.0
@@ -109,8 +109,8 @@ def _mode_constants(beam: SimplySupportedBeam, speeds: np.ndarray) -> _ModeConst
     M = beam.modal_masses
     Omega = np.outer(speeds, j * np.pi / beam.span)
     denominator = omega**2 - Omega**2 + 2j * zeta * omega * Omega
-    # Undamped exact resonance of a single crossing has a finite limit; a relative detuning of
-    # 1e-7 reaches it without the 0/0 of the closed form (effect below 1e-6 on the response).
+    # Undamped exact resonance of a single crossing has a finite limit; detuning the frequency
+    # by 1e-7 reaches it without the 0/0 of the closed form.
     exact = np.abs(denominator) < 1e-7 * omega**2
     if np.any(exact):
         denominator = np.where(exact, (omega * (1 + 1e-7)) ** 2 - Omega**2, denominator)
@@ -350,8 +350,9 @@ def _exact_at(block, consts, rows, query_times, order, count=1):
     since = query_times - base * dt
     speeds = block["speeds"][rows]
     positions = block["positions"]
-    # events with base time < t_e <= query time, by their position s = v t_e
-    first = np.searchsorted(positions, base * dt * speeds * (1 + 1e-12), side="right")
+    # events after the base sample's deposits (the rule of _exponential_sums: an event belongs
+    # to sample ceil(t_e / dt - 1e-9)) and not after the query time, by position s = v t_e
+    first = np.searchsorted(positions, (base + 1e-9) * dt * speeds, side="right")
     last = np.searchsorted(positions, query_times * speeds, side="right")
     extra = int((last - first).max(initial=0))
     result = np.zeros((count, block["phi"].shape[0], query_times.size))
@@ -459,7 +460,7 @@ def _free_vibration_maxima(block, consts, kind, maximum, when, grid_end):
     state = np.array([block["free"][m].state(rows_all, last) + block["forced"][m].state(rows_all, last) for m in range(consts.pole.size)])
     weight = np.ones_like(consts.pole) if kind == "displacement" else consts.pole**2
     period = 2.0 * np.pi / np.abs(consts.pole).min()
-    steps = np.arange(1, int(np.ceil(period / dt)) + 1) * dt
+    steps = np.arange(0, int(np.ceil(period / dt)) + 1) * dt
     maximum, when = maximum.copy(), when.copy()
     for cycle in range(MAX_FREE_VIBRATION_PERIODS + 1):
         elapsed = cycle * period
