@@ -78,17 +78,23 @@ def check(bridge_toml: Path, out_dir: Path | None, json_path: Path | None, no_pd
     for note in result.notes:
         err.print(f"[yellow]note:[/] {escape(note)}", highlight=False, soft_wrap=True)
 
-    if json_path is not None:
-        results_json.write(result, checks, json_path)
-        err.print(escape(f"JSON written: {json_path}"), highlight=False, soft_wrap=True)
-    if not no_pdf:
-        from eurocheck.report import render
+    target = json_path
+    try:
+        if json_path is not None:
+            results_json.write(result, checks, json_path)
+            err.print(escape(f"JSON written: {json_path}"), highlight=False, soft_wrap=True)
+        if not no_pdf:
+            from eurocheck.report import render
 
-        folder = out_dir if out_dir is not None else bridge_toml.resolve().parent
-        folder.mkdir(parents=True, exist_ok=True)
-        pdf_path = folder / f"{bridge_toml.stem}-report.pdf"
-        render.write_pdf(render.render_html(report_context.build(result, checks, rule_sets)), pdf_path)
-        err.print(escape(f"PDF written: {pdf_path}"), highlight=False, soft_wrap=True)
+            folder = out_dir if out_dir is not None else bridge_toml.resolve().parent
+            target = folder
+            folder.mkdir(parents=True, exist_ok=True)
+            target = folder / f"{bridge_toml.stem}-report.pdf"
+            render.write_pdf(render.render_html(report_context.build(result, checks, rule_sets)), target)
+            err.print(escape(f"PDF written: {target}"), highlight=False, soft_wrap=True)
+    except OSError as exc:
+        err.print(f"[bold red]error:[/] {escape(f'cannot write {target}: {exc.strerror or exc}')}", highlight=False, soft_wrap=True)
+        sys.exit(EXIT_BAD_INPUT)
     sys.exit(EXIT_PASS if overall == "PASS" else EXIT_NOT_PASSED)
 
 

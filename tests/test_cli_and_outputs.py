@@ -67,3 +67,13 @@ def test_report_html_lists_every_check_inputs_and_vector_plots(write_toml):
     assert "Table 6.6" in html and "default" in html  # damping source and the defaults applied
     assert html.count("<svg") >= 4  # envelopes and governing time histories as vector graphics
     assert "HSLM-A1" in html and ("PASS" in html or "FAIL" in html)
+
+
+def test_unwritable_output_is_a_clear_error(write_toml, tmp_path):
+    path = write_toml(MINIMAL)
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    run = CliRunner().invoke(check, [str(path), "--no-pdf", "--json", str(tmp_path / "missing" / "r.json")])
+    assert run.exit_code == 2 and "cannot write" in run.output
+    run = CliRunner().invoke(check, [str(path), "--out", str(blocker / "sub")])
+    assert run.exit_code == 2 and "cannot write" in run.output
