@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import json
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -54,6 +52,9 @@ def _check_record(c: CheckResult) -> dict:
         "reason": c.reason or None,
         "confidence": c.rule.confidence,
         "source": c.rule.source,
+        "rule_set": c.rule.ruleset,
+        "origin": c.rule.origin,
+        "override": c.rule.override or None,
         "governing": None
         if g is None
         else {"train": g.train, "speed_kmh": None if g.speed is None else round(g.speed * 3.6, 6), "x_m": g.x},
@@ -123,6 +124,30 @@ def result_document(result: AnalysisResult, checks: list[CheckResult]) -> dict:
     }
 
 
-def write(result: AnalysisResult, checks: list[CheckResult], path: Path) -> Path:
-    path.write_text(json.dumps(result_document(result, checks), indent=2, allow_nan=False) + "\n", encoding="utf-8")
-    return path
+def comparison_document(columns, mode: str) -> dict:
+    """The --json of `eurocheck compare`: the verdicts side by side, and each column's full result."""
+    from eurocheck.compare import key_responses, overall_verdict, rows
+
+    return {
+        "schema_version": SCHEMA_VERSION,
+        "eurocheck_version": __version__,
+        "mode": mode,
+        "verdict": overall_verdict(columns),
+        "columns": [
+            {
+                "name": c.name,
+                "input_file": str(c.case.path),
+                "input_sha256": c.case.sha256,
+                "variant_changes": list(c.case.variant_changes),
+                "rule_sets": [rs.id for rs in c.rule_sets],
+                "verdict": c.verdict,
+                "key_responses": key_responses(c),
+            }
+            for c in columns
+        ],
+        "rows": [
+            {"id": row["id"], "title": row["rule"].title, "cells": [None if check is None else _check_record(check) for check in row["cells"]]}
+            for row in rows(columns)
+        ],
+        "results": [result_document(c.result, list(c.checks)) for c in columns],
+    }

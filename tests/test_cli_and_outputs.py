@@ -7,11 +7,10 @@ from click.testing import CliRunner
 
 from eurocheck import analysis
 from eurocheck.checks.evaluate import evaluate
-from eurocheck.checks.rules import load_rule_sets
+from eurocheck.checks import selection
 from eurocheck.cli import check
 from eurocheck.config.loader import load
 from eurocheck.report import context, render
-from eurocheck.resources import shipped_rule_files
 from conftest import MINIMAL
 
 
@@ -58,7 +57,7 @@ def test_pdf_goes_to_out_folder(write_toml, tmp_path):
 def test_report_html_lists_every_check_inputs_and_vector_plots(write_toml):
     case = load(write_toml(MINIMAL.replace('damping = "1 %"\n', "")))
     result = analysis.run(case)
-    rule_sets = load_rule_sets(shipped_rule_files())
+    rule_sets = selection.select(case)
     checks = evaluate(rule_sets, result)
     html = render.render_html(context.build(result, checks, rule_sets))
     for c in checks:

@@ -10,6 +10,7 @@ from eurocheck.checks import expressions
 from eurocheck.checks.evaluate import FAIL, NOT_APPLICABLE, NOT_EVALUATED, PASS, evaluate, verdict
 from eurocheck.checks.rules import RuleFileError, load_rule_file
 from eurocheck.config.loader import load
+from eurocheck.checks.selection import shipped_rule_sets
 from eurocheck.resources import shipped_rule_files
 from eurocheck.units import ureg
 from conftest import MINIMAL
@@ -124,7 +125,7 @@ def test_unmet_precondition_is_not_evaluated_never_pass(tmp_path, write_toml):
     cannot pass, even though the value is far below the limit."""
     case = load(write_toml(MINIMAL.replace('method = "moving_load"', 'method = "moving_load"\nmodes = 1')))
     result = analysis.run(case)
-    rule_set = load_rule_file(shipped_rule_files()[0])
+    rule_set = shipped_rule_sets()["EN1990-A2"]
     results = {r.rule.id: r for r in evaluate([rule_set], result)}
     check = results["EN1990-A2.deck-acceleration.ballasted"]
     assert check.status == NOT_EVALUATED and "max(30 Hz, 1.5 n0, n3)" in check.reason

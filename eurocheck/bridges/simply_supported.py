@@ -58,6 +58,18 @@ def point_load_deflection(x: np.ndarray, a: np.ndarray, L: float, EI: float) -> 
     return np.where(on_span, w, 0.0)
 
 
+def dead_load_deflection(L: float, m: float, EI: float, g: float = 9.81) -> float:
+    """Midspan deflection of a simply supported span under its own weight m g [m].
+
+    Roark's Formulas for Stress and Strain, 7th ed., Table 8.1, case 2e (5 q L^4 / (384 EI)).
+
+    Args:
+        L (float): span [m]. m (float): mass per length [kg/m]. EI (float): bending stiffness [N m2].
+        g (float): gravity [m/s2].
+    """
+    return 5.0 * m * g * L**4 / (384.0 * EI)
+
+
 @dataclass(frozen=True)
 class SimplySupportedBeam:
     """A uniform simply supported beam reduced to its first bending modes.

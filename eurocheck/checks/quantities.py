@@ -13,6 +13,7 @@ from typing import Callable
 import numpy as np
 
 from eurocheck.analysis import AnalysisResult
+from eurocheck.bridges.simply_supported import dead_load_deflection
 from eurocheck.units import ureg
 
 
@@ -55,6 +56,22 @@ def _lm71_records(result: AnalysisResult) -> list[Record]:
     return [Record(lm71.deflection, f"α·{lm71.Phi_name.replace('Phi', 'Φ')}·LM71 (α = {lm71.alpha:g}, {lm71.Phi_name.replace('Phi', 'Φ')} = {lm71.Phi:.3f})", None, lm71.basic.x)]
 
 
+def _dead_load_records(result: AnalysisResult) -> list[Record]:
+    beam = result.beam
+    w = dead_load_deflection(beam.span, beam.mass_per_length, beam.bending_stiffness)
+    return [Record(w, "permanent actions (m g)", None, beam.span / 2)]
+
+
+def _not_computed(reason: str) -> Callable[[AnalysisResult], list[Record]]:
+    def read(result: AnalysisResult) -> list[Record]:
+        raise NotComputed(reason)
+
+    return read
+
+
+_NEEDS_TTBI = "needs the train-track-bridge interaction solver (analysis.method = 'ttbi'), not in this version"
+_NEEDS_PN = "needs the PN-85/S-10030 load model and section data, not in this version"
+
 QUANTITIES: dict[str, ResponseQuantity] = {
     q.name: q
     for q in (
@@ -78,6 +95,28 @@ QUANTITIES: dict[str, ResponseQuantity] = {
             "mm",
             "largest static vertical deflection under alpha x Phi x LM71",
             _lm71_records,
+        ),
+        ResponseQuantity(
+            "deflection_dead_load_z",
+            "m",
+            "mm",
+            "midspan deflection under the permanent actions m g (all mass per length given)",
+            _dead_load_records,
+        ),
+        ResponseQuantity("deflection_pn_live_load_z", "m", "mm", "deflection under the PN characteristic live load", _not_computed(_NEEDS_PN)),
+        ResponseQuantity("stress_steel_uls", "Pa", "MPa", "PN design stress in the steel bottom fibres", _not_computed(_NEEDS_PN)),
+        ResponseQuantity("wheel_unloading", "", "", "largest wheel unloading 1 - Q/Q0, 20 Hz low-pass (EN 14363)", _not_computed(_NEEDS_TTBI)),
+        ResponseQuantity("nadal_index", "", "", "largest Y/Q per wheel, 20 Hz low-pass (EN 14363)", _not_computed(_NEEDS_TTBI)),
+        ResponseQuantity("guiding_force_sum", "N", "kN", "sum of guiding forces, 2 m sliding mean (Prud'homme)", _not_computed(_NEEDS_TTBI)),
+        ResponseQuantity("carbody_acceleration_z", "m/s^2", "m/s^2", "carbody vertical acceleration, 0.4-4 Hz band-pass", _not_computed(_NEEDS_TTBI)),
+        ResponseQuantity("overturning_coefficient", "", "", "overturning coefficient C_ovt (Messina study)", _not_computed(_NEEDS_TTBI)),
+        ResponseQuantity("derailment_coefficient", "", "", "derailment coefficient C_d (Messina study)", _not_computed(_NEEDS_TTBI)),
+        ResponseQuantity(
+            "rail_slope",
+            "",
+            "%",
+            "largest slope of the rail axis under service loads and temperature",
+            _not_computed("needs the static service-load and temperature combinations of long-span bridges, not in this version"),
         ),
     )
 }

@@ -17,6 +17,7 @@ A rule file is TOML:
     limit = "3.5 m/s^2"                      # a quantity, or
     # limit_expression = "span / 600"        # an expression over named inputs (and tables)
     applies_when = { track_type = "ballasted" }   # value or list of values per named input
+    topic = "deck-acceleration"              # optional: rules of other sets checking the same thing
     requires = "max_mode_frequency >= max('30 Hz', 1.5 * n0, n3)"   # else NOT EVALUATED
     requires_text = "..."                    # said when `requires` is not met
     source = "..."
@@ -49,7 +50,7 @@ STATISTICS = ("max", "min")
 
 _RULE_KEYS = {
     "id", "clause", "title", "quantity", "statistic", "comparator", "limit", "limit_expression",
-    "applies_when", "requires", "requires_text", "source", "confidence", "note", "unit", "tables",
+    "applies_when", "requires", "requires_text", "source", "confidence", "note", "unit", "tables", "topic",
 }  # fmt: skip
 _RULESET_KEYS = {"id", "title", "standard", "edition", "note"}
 
@@ -80,6 +81,9 @@ class Rule:
     tables: dict[str, expressions.Table] = field(default_factory=dict)
     ruleset: str = ""
     file: str = ""
+    topic: str = ""  # rules of different sets that check the same thing share a topic (one row in comparisons)
+    origin: str = "shipped"  # or "user": a rule file named in bridge.toml
+    override: str = ""  # what bridge.toml changed, and why
 
 
 @dataclass(frozen=True)
@@ -149,25 +153,9 @@ def _parse_rule(path: Path, index: int, raw: dict, head: dict) -> Rule:
     tables = {key: _parse_table(fail, key, value) for key, value in (raw.get("tables") or {}).items()}
     if ("limit" in raw) == ("limit_expression" in raw):
         raise fail("expected exactly one of 'limit' (a quantity) or 'limit_expression'")
-    try:
-        if "limit" in raw:
-            text = raw["limit"]
-            if not isinstance(text, str):
-                raise fail(f"limit {text!r} is not a quantity string such as '3.5 m/s^2'")
-            limit = expressions.parse(repr(text))
-        else:
-            text = raw["limit_expression"]
-            limit = expressions.parse(text)
-        _check_names(fail, limit, tables)
-        probe_tables = {k: (lambda x, t=t: ureg.Quantity(1.0, t.y_unit)) for k, t in tables.items()}
-        probe = limit.evaluate(probe_variables(), probe_tables)
-    except expressions.ExpressionError as exc:
-        raise fail(str(exc)) from None
-    except (pint.errors.DimensionalityError, pint.errors.UndefinedUnitError, TypeError) as exc:
-        raise fail(f"limit {text!r} cannot be evaluated: {exc}") from None
-    probe = probe if isinstance(probe, pint.Quantity) else ureg.Quantity(probe)
-    if probe.dimensionality != ureg.Quantity(1.0, quantity.unit).dimensionality:
-        raise fail(f"limit {text!r} has dimension {probe.dimensionality}, but {raw['quantity']} is in {quantity.unit}")
+    is_expression = "limit_expression" in raw
+    text = raw["limit_expression"] if is_expression else raw["limit"]
+    limit = parse_limit(fail, text, is_expression, tables, raw["quantity"])
     requires = None
     if "requires" in raw:
         try:
@@ -203,7 +191,7 @@ def _parse_rule(path: Path, index: int, raw: dict, head: dict) -> Rule:
         statistic=statistic,
         comparator=raw["comparator"],
         limit_text=text,
-        limit_is_expression="limit_expression" in raw,
+        limit_is_expression=is_expression,
         limit=limit,
         display_unit=display,
         applies_when=applies,
@@ -215,7 +203,31 @@ def _parse_rule(path: Path, index: int, raw: dict, head: dict) -> Rule:
         tables=tables,
         ruleset=head["id"],
         file=str(path),
+        topic=raw.get("topic", ""),
     )
+
+
+def parse_limit(fail, text, is_expression: bool, tables: dict, quantity_name: str) -> expressions.Expression:
+    """A limit (quantity string or expression), checked for names and for the quantity's dimension.
+
+    `fail(message)` builds the exception to raise, naming the file and rule.
+    """
+    quantity = QUANTITIES[quantity_name]
+    if not isinstance(text, str):
+        raise fail(f"limit {text!r} is not a string such as '3.5 m/s^2'")
+    try:
+        limit = expressions.parse(text if is_expression else repr(text))
+        _check_names(fail, limit, tables)
+        probe_tables = {k: (lambda x, t=t: ureg.Quantity(1.0, t.y_unit)) for k, t in tables.items()}
+        probe = limit.evaluate(probe_variables(), probe_tables)
+    except expressions.ExpressionError as exc:
+        raise fail(str(exc)) from None
+    except (pint.errors.DimensionalityError, pint.errors.UndefinedUnitError, TypeError) as exc:
+        raise fail(f"limit {text!r} cannot be evaluated: {exc}") from None
+    probe = probe if isinstance(probe, pint.Quantity) else ureg.Quantity(probe)
+    if probe.dimensionality != ureg.Quantity(1.0, quantity.unit).dimensionality:
+        raise fail(f"limit {text!r} has dimension {probe.dimensionality}, but {quantity_name} is in {quantity.unit}")
+    return limit
 
 
 def _check_names(fail, expression: expressions.Expression, tables: dict) -> None:
@@ -238,7 +250,3 @@ def _parse_table(fail, name: str, raw) -> expressions.Table:
     if points.ndim != 2 or points.shape[1] != 2 or points.shape[0] < 2 or np.any(np.diff(points[:, 0]) <= 0):
         raise fail(f"table {name!r}: points must be at least two [x, y] pairs with x increasing")
     return expressions.Table(points[:, 0], points[:, 1], raw.get("x_unit", ""), raw.get("y_unit", ""))
-
-
-def load_rule_sets(paths: list[Path]) -> list[RuleSet]:
-    return [load_rule_file(p) for p in paths]

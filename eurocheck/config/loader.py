@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import hashlib
 import tomllib
 import typing
@@ -19,6 +21,8 @@ from eurocheck.trains.hslm import HSLM_A_NAMES, hslm_a_train
 from eurocheck.units import format_quantity
 
 DEFAULT_SPEED_STEP = 5.0 / 3.6  # [m/s]
+#: Rule sets applied when bridge.toml names none.
+DEFAULT_RULE_SETS = ("EN1990-A2",)
 
 
 @dataclass(frozen=True)
@@ -77,7 +81,11 @@ class Case:
     modes: int | None
     output_points: tuple[float, ...]
     trains: tuple[AxleTrain, ...]
+    rules: schema.Rules = field(default_factory=schema.Rules)
     settings: tuple[Setting, ...] = field(default_factory=tuple)
+    variant: str = ""  # name of the [[variants]] entry, "" for the bridge as given
+    variant_names: tuple[str, ...] = ()
+    variant_changes: tuple[str, ...] = ()  # "key = value" for each key the variant sets
 
     @property
     def defaults_applied(self) -> list[Setting]:
@@ -92,25 +100,67 @@ class Case:
         return grid
 
 
-def load(path: str | Path) -> Case:
-    """Parse, validate and resolve one bridge.toml."""
-    path = Path(path)
+def _read(path: Path) -> tuple[dict, bytes]:
     name = str(path)
     try:
         raw_bytes = path.read_bytes()
     except OSError as exc:
         raise InputError([Problem(name, "", "a readable bridge.toml file", f"{exc.strerror or exc}")]) from None
     try:
-        raw = tomllib.loads(raw_bytes.decode("utf-8"))
+        return tomllib.loads(raw_bytes.decode("utf-8")), raw_bytes
     except UnicodeDecodeError as exc:
         raise InputError([Problem(name, "", "a UTF-8 text file", f"undecodable bytes ({exc.reason} at byte {exc.start})")]) from None
     except tomllib.TOMLDecodeError as exc:
         raise InputError([Problem(name, "", "valid TOML", f"a syntax error: {exc}")]) from None
+
+
+def _case(path: Path, digest: str, raw: dict, variant: str = "", prefix: str = "") -> Case:
     try:
         model = schema.BridgeInput.model_validate(raw)
     except pydantic.ValidationError as exc:
-        raise InputError([_problem_from(name, err) for err in exc.errors()]) from None
-    return _resolve(path, hashlib.sha256(raw_bytes).hexdigest(), model, raw)
+        problems = [_problem_from(str(path), err) for err in exc.errors()]
+        raise InputError([dataclasses.replace(p, key=prefix + p.key) for p in problems]) from None
+    try:
+        return dataclasses.replace(_resolve(path, digest, model, raw), variant=variant)
+    except InputError as exc:
+        raise InputError([dataclasses.replace(p, key=prefix + p.key) for p in exc.problems]) from None
+
+
+def load(path: str | Path) -> Case:
+    """Parse, validate and resolve one bridge.toml (its [[variants]], if any, are listed in
+    Case.variant_names and evaluated by `load_variants`)."""
+    path = Path(path)
+    raw, raw_bytes = _read(path)
+    return _case(path, hashlib.sha256(raw_bytes).hexdigest(), raw)
+
+
+def load_variants(path: str | Path) -> list[Case]:
+    """The bridge of `path` and every [[variants]] entry, each a complete, validated case."""
+    path = Path(path)
+    raw, raw_bytes = _read(path)
+    digest = hashlib.sha256(raw_bytes).hexdigest()
+    base = _case(path, digest, raw)
+    cases = [base]
+    base_raw = {k: v for k, v in raw.items() if k != "variants"}
+    names = set()
+    for i, variant in enumerate(raw.get("variants", [])):
+        model = schema.Variant.model_validate(variant)  # validated with the base case already
+        prefix = f"variants[{i}] ({model.name}): "
+        if model.name in names:
+            raise InputError([Problem(str(path), f"variants[{i}].name", "a variant name used once", repr(model.name))])
+        names.add(model.name)
+        changed = copy.deepcopy(base_raw)
+        for key, value in model.set.items():
+            table = changed
+            parts = key.split(".")
+            for part in parts[:-1]:
+                table = table.setdefault(part, {})
+                if not isinstance(table, dict):
+                    raise InputError([Problem(str(path), f"variants[{i}].set", "key paths into tables such as 'bridge.damping'", repr(key))])
+            table[parts[-1]] = value
+        case = _case(path, digest, changed, variant=model.name, prefix=prefix)
+        cases.append(dataclasses.replace(case, variant_changes=tuple(f"{k} = {v}" for k, v in model.set.items())))
+    return cases
 
 
 def _resolve(path: Path, digest: str, model: schema.BridgeInput, raw: dict) -> Case:
@@ -208,6 +258,14 @@ def _resolve(path: Path, digest: str, model: schema.BridgeInput, raw: dict) -> C
     if not trains:
         problems.append(Problem(name, "trains", "at least one train (trains.use or [[trains.custom]])", "trains.use = [] and no [[trains.custom]]"))
 
+    sets = model.rules.sets if model.rules.sets is not None else list(DEFAULT_RULE_SETS)
+    record("rules.sets", ", ".join(sets) if sets else "(none)", model.rules.sets is None, "shipped rule sets (eurocheck rules lists them)")
+    for i, rule_file in enumerate(model.rules.files):
+        record(f"rules.files[{i}]", rule_file, False, "user rule file")
+    for i, override in enumerate(model.rules.override):
+        limit = override.limit if override.limit is not None else override.limit_expression
+        record(f"rules.override[{i}]", f"{override.rule}: {limit}", False, override.reason)
+
     if problems:
         raise InputError(problems)
     return Case(
@@ -231,7 +289,9 @@ def _resolve(path: Path, digest: str, model: schema.BridgeInput, raw: dict) -> C
         modes=an.modes,
         output_points=points,
         trains=tuple(trains),
+        rules=model.rules,
         settings=tuple(settings),
+        variant_names=tuple(v.name for v in model.variants),
     )
 
 

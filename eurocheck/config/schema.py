@@ -116,6 +116,34 @@ class Trains(_Section):
     custom: list[CustomTrain] = []
 
 
+class RuleOverride(_Section):
+    """A changed limit for one rule (a national annex value, say); the reason is printed with it."""
+
+    rule: Annotated[str, Field(min_length=1)]
+    limit: Optional[str] = None
+    limit_expression: Optional[str] = None
+    reason: Annotated[str, Field(min_length=1)]
+
+    @model_validator(mode="after")
+    def _one_limit(self):
+        if (self.limit is None) == (self.limit_expression is None):
+            raise problem("exactly one of 'limit' (a quantity such as '6 m/s^2') or 'limit_expression'", "both" if self.limit else "neither")
+        return self
+
+
+class Rules(_Section):
+    sets: Optional[list[Annotated[str, Field(min_length=1)]]] = None
+    files: list[Annotated[str, Field(min_length=1)]] = []
+    override: list[RuleOverride] = []
+
+
+class Variant(_Section):
+    """A named copy of the bridge with some keys changed, for `eurocheck compare`."""
+
+    name: Annotated[str, Field(min_length=1)]
+    set: dict[str, object]
+
+
 class BridgeInput(_Section):
     project: Project
     bridge: Bridge
@@ -123,3 +151,5 @@ class BridgeInput(_Section):
     line: Line
     analysis: Analysis
     trains: Trains = Trains()
+    rules: Rules = Rules()
+    variants: list[Variant] = []

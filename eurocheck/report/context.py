@@ -80,6 +80,8 @@ def check_rows(checks: list[CheckResult]) -> list[dict]:
                 "note": c.rule.note,
                 "quantity": QUANTITIES[c.rule.quantity].description,
                 "ruleset": c.rule.ruleset,
+                "origin": c.rule.origin,
+                "override": c.rule.override,
             }
         )
     return rows

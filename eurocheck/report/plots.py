@@ -75,3 +75,23 @@ def history_figure(time: np.ndarray, value: np.ndarray, ylabel: str, title: str,
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=8)
     return _svg(fig)
+
+
+def overlay_figure(curves: list[tuple[str, np.ndarray, np.ndarray]], ylabel: str, limits: list[tuple[str, float]]) -> str:
+    """Curves against speed with every distinct limit as a dashed line."""
+    fig, ax = plt.subplots(figsize=(6.6, 3.4))
+    colours = plt.get_cmap("tab10")
+    for i, (name, speed, value) in enumerate(curves):
+        ax.plot(speed, value, color=colours(i % 10), label=name)
+    styles = ["--", "-.", ":", (0, (5, 1))]
+    seen = {}
+    for label, value in limits:
+        if value in seen:
+            continue
+        seen[value] = label
+        ax.axhline(value, color="#b00020", linestyle=styles[len(seen) % len(styles) - 1], linewidth=1.1, label=f"limit {label}")
+    ax.set_xlabel("Train speed [km/h]")
+    ax.set_ylabel(ylabel)
+    ax.set_ylim(bottom=0)
+    ax.legend(fontsize=6.5, ncol=3, loc="upper center", bbox_to_anchor=(0.5, -0.16), frameon=False)
+    return _svg(fig)

@@ -10,11 +10,11 @@ import jinja2
 from eurocheck.resources import data_dir
 
 
-def render_html(context: dict) -> str:
+def render_html(context: dict, template: str = "report.html.j2") -> str:
     templates = data_dir("templates")
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(templates)), autoescape=jinja2.select_autoescape(["html", "j2"]), undefined=jinja2.StrictUndefined)
     css = (templates / "report.css").read_text(encoding="utf-8")
-    return env.get_template("report.html.j2").render(css=css, **context)
+    return env.get_template(template).render(css=css, **context)
 
 
 def write_pdf(html: str, path: Path) -> Path:
