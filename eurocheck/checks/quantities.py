@@ -105,10 +105,12 @@ QUANTITIES: dict[str, ResponseQuantity] = {
         ),
         ResponseQuantity("deflection_pn_live_load_z", "m", "mm", "deflection under the PN characteristic live load", _not_computed(_NEEDS_PN)),
         ResponseQuantity("stress_steel_uls", "Pa", "MPa", "PN design stress in the steel bottom fibres", _not_computed(_NEEDS_PN)),
+        ResponseQuantity("stress_concrete_uls", "Pa", "MPa", "PN design stress in the concrete top fibres", _not_computed(_NEEDS_PN)),
+        ResponseQuantity("stress_steel_fatigue", "Pa", "MPa", "PN characteristic stress in the steel bottom fibres", _not_computed(_NEEDS_PN)),
+        ResponseQuantity("stress_concrete_fatigue", "Pa", "MPa", "PN characteristic stress in the concrete top fibres", _not_computed(_NEEDS_PN)),
         ResponseQuantity("wheel_unloading", "", "", "largest wheel unloading 1 - Q/Q0, 20 Hz low-pass (EN 14363)", _not_computed(_NEEDS_TTBI)),
         ResponseQuantity("nadal_index", "", "", "largest Y/Q per wheel, 20 Hz low-pass (EN 14363)", _not_computed(_NEEDS_TTBI)),
         ResponseQuantity("guiding_force_sum", "N", "kN", "sum of guiding forces, 2 m sliding mean (Prud'homme)", _not_computed(_NEEDS_TTBI)),
-        ResponseQuantity("carbody_acceleration_z", "m/s^2", "m/s^2", "carbody vertical acceleration, 0.4-4 Hz band-pass", _not_computed(_NEEDS_TTBI)),
         ResponseQuantity("overturning_coefficient", "", "", "overturning coefficient C_ovt (Messina study)", _not_computed(_NEEDS_TTBI)),
         ResponseQuantity("derailment_coefficient", "", "", "derailment coefficient C_d (Messina study)", _not_computed(_NEEDS_TTBI)),
         ResponseQuantity(
