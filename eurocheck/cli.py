@@ -205,6 +205,8 @@ def compare_command(bridge_tomls: tuple[Path, ...], set_ids: tuple[str, ...], ou
         cases = [case for path in bridge_tomls for case in load_variants(path)]
         mode = compare.RULE_SETS if len(cases) == 1 else compare.VARIANTS
         if mode == compare.RULE_SETS:
+            if cases[0].rules.sets is not None:
+                _say(err, "note: the columns are the --sets given; rules.sets of the input file is not used", "yellow")
             with _progress(err, len(cases[0].trains), "moving-load sweep") as advance:
                 columns = compare.by_rule_sets(cases[0], list(set_ids), progress=advance)
         else:

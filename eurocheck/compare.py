@@ -46,8 +46,9 @@ def by_rule_sets(case: Case, set_ids: list[str], progress: Callable[[str], None]
     The user's rule files of bridge.toml join every column; an override applies wherever its
     rule is, and one whose rule is in no column is an input error.
     """
-    if len(set_ids) < 2:
-        raise InputError([Problem(str(case.path), "--sets", "at least two rule sets to compare", f"{len(set_ids)}")])
+    if len(set_ids) < 2 or len(set(set_ids)) < len(set_ids):
+        expected = "two or more different rule sets (--sets A --sets B), or several input files, or [[variants]] in the file"
+        raise InputError([Problem(str(case.path), "--sets", expected, ", ".join(set_ids) or "none")])
     chosen = [selection.select(_without_overrides(case), [set_id]) for set_id in set_ids]
     overridden = selection.apply_overrides(case, [rs for sets in chosen for rs in sets])
     by_id = {rule.id: rule for rs in overridden for rule in rs.rules}

@@ -171,3 +171,28 @@ def test_every_shipped_rule_is_evaluated_by_an_example():
         assert any("not in this version" in r for r in reasons.get(rule_id, ())), (rule_id, reasons.get(rule_id))
     evaluated = {r for r, s in verdicts.items() if s & {PASS, FAIL}}
     assert {"EN1990-A2.deck-acceleration.ballasted", "EN1990-A2.deck-acceleration.ballastless", "UIC776-2.deflection.L1700", "PN.dead-load-deflection.max"} <= evaluated
+
+
+def test_national_annex_value_against_the_recommended_one(write_toml, tmp_path):
+    """A variant may change a limit: the same bridge with the recommended 3.5 m/s2 and with a
+    (hypothetical) national annex value side by side; the responses are identical."""
+    text = MINIMAL + textwrap.dedent(
+        """
+        [[variants]]
+        name = "national annex"
+        set = { "rules.override" = [{ rule = "EN1990-A2.deck-acceleration.ballasted", limit = "50 m/s^2", reason = "NA (test)" }] }
+        """
+    )
+    out = tmp_path / "na.json"
+    run = CliRunner().invoke(compare_command, [str(write_toml(text)), "--no-pdf", "--json", str(out)])
+    doc = json.loads(out.read_text())
+    acc = next(r for r in doc["rows"] if "deck-acceleration" in r["id"])
+    recommended, annex = acc["cells"]
+    assert recommended["limit"] == 3.5 and annex["limit"] == 50.0 and annex["override"].endswith("(NA (test))")
+    assert recommended["value"] == annex["value"]
+    assert run.exit_code == (0 if doc["verdict"] == "PASS" else 1)
+
+
+def test_compare_needs_something_to_compare(write_toml):
+    run = CliRunner().invoke(compare_command, [str(write_toml(MINIMAL)), "--no-pdf", "--sets", "EN1990-A2"])
+    assert run.exit_code == 2 and "two or more different rule sets" in " ".join(run.output.split())
