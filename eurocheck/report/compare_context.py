@@ -67,14 +67,15 @@ def response_rows(columns: list[Column]) -> list[dict]:
 
 def _envelope_figure(columns: list[Column], mode: str) -> str:
     """Acceleration envelopes: every train (rule sets), or the envelope over the trains of each
-    variant on its base speed grid (variants), with every acceleration limit that applies."""
+    variant on the union of their speeds, refinements included (variants), with every
+    acceleration limit that applies."""
     curves, limits = [], []
     if mode == RULE_SETS:
         for r in columns[0].result.trains:
             curves.append((r.train.name, r.sweep.speeds * 3.6, r.sweep.acceleration_max.max(axis=1)))
     else:
         for column in columns:
-            speeds = column.case.speeds()
+            speeds = np.unique(np.concatenate([r.sweep.speeds for r in column.result.trains]))
             envelope = np.zeros(speeds.size)
             for r in column.result.trains:
                 envelope = np.maximum(envelope, np.interp(speeds, r.sweep.speeds, r.sweep.acceleration_max.max(axis=1)))
@@ -119,5 +120,5 @@ def build(columns: list[Column], mode: str) -> dict:
         "governing_note": "Governing cases: " + "; ".join(
             f"{c.name}: {governing_text(ch.governing)}" for c in columns for ch in c.checks if ch.rule.quantity == "deck_acceleration_z" and ch.governing is not None
         ),
-        "speeds_note": "; ".join(f"{c.name}: {kmh(c.case.speeds()[0])} to {kmh(c.case.speeds()[-1])}" for c in columns),
+        "speeds_note": "; ".join(f"{c.name}: {kmh(c.case.speed_min)} to {kmh(c.case.speed_max)}" for c in columns),
     }
