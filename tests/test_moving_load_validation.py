@@ -176,3 +176,17 @@ def test_axle_events_on_grid_samples():
     off = sweep(beam, train, speeds, np.array([L / 2, L / 4]), time_step=1e-3 * (1 + 1e-7))
     np.testing.assert_allclose(on.acceleration_max, off.acceleration_max, rtol=1e-6)
     np.testing.assert_allclose(on.displacement_max, off.displacement_max, rtol=1e-6)
+
+
+def test_response_scales_with_load_over_mass():
+    """Linear dynamics: twice the axle loads give twice every maximum; twice the mass and stiffness
+    (same frequencies) give half of them."""
+    speeds = np.array([150.0, 250.0, 350.0]) / 3.6
+    train = hslm_a_train("HSLM-A5")
+    base = sweep(_beam(3, 0.02), train, speeds, np.array([5.0, L / 2]))
+    doubled = sweep(_beam(3, 0.02), AxleTrain("x2", train.offsets, 2 * train.loads), speeds, np.array([5.0, L / 2]))
+    heavy = SimplySupportedBeam(L, 2 * m, 2 * EI, np.arange(1, 4), np.full(3, 0.02))
+    halved = sweep(heavy, train, speeds, np.array([5.0, L / 2]))
+    np.testing.assert_allclose(doubled.acceleration_max, 2 * base.acceleration_max, rtol=1e-10)
+    np.testing.assert_allclose(halved.displacement_max, base.displacement_max / 2, rtol=1e-10)
+    np.testing.assert_allclose(halved.acceleration_max, base.acceleration_max / 2, rtol=1e-10)

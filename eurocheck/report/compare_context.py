@@ -7,7 +7,6 @@ import numpy as np
 from eurocheck import __version__
 from eurocheck.checks.evaluate import NOT_APPLICABLE
 from eurocheck.compare import RULE_SETS, Column, applicable, key_responses, overall_verdict, rows
-from eurocheck.report import plots
 from eurocheck.report.context import governing_text, kmh, report_date
 from eurocheck.units import format_quantity, ureg
 
@@ -69,6 +68,8 @@ def _envelope_figure(columns: list[Column], mode: str) -> str:
     """Acceleration envelopes: every train (rule sets), or the envelope over the trains of each
     variant on the union of their speeds, refinements included (variants), with every
     acceleration limit that applies."""
+    from eurocheck.report import plots  # matplotlib only when a report is drawn
+
     curves, limits = [], []
     if mode == RULE_SETS:
         for r in columns[0].result.trains:

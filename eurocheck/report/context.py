@@ -13,7 +13,6 @@ from eurocheck.checks.evaluate import NOT_APPLICABLE, CheckResult, verdict
 from eurocheck.checks.quantities import QUANTITIES, Record
 from eurocheck.checks.rules import RuleSet
 from eurocheck.codes import en1991_2
-from eurocheck.report import plots
 from eurocheck.solver.moving_load import SAMPLES_PER_PERIOD
 from eurocheck.trains.hslm import HSLM_A_TABLE
 from eurocheck.units import format_quantity, ureg
@@ -135,6 +134,8 @@ def _mode_rows(result: AnalysisResult) -> list[dict]:
 
 
 def _figures(result: AnalysisResult, checks: list[CheckResult]) -> dict[str, str]:
+    from eurocheck.report import plots  # matplotlib only when a report is drawn
+
     acc_limits = [c for c in checks if c.rule.quantity == "deck_acceleration_z" and c.status != NOT_APPLICABLE and c.limit is not None]
     acc_limit = acc_limits[0] if acc_limits else None
     curves_a, curves_d = [], []
