@@ -1,0 +1,140 @@
+"""Euler-Bernoulli beam finite elements over any number of spans: modes and static deflections.
+
+Cubic Hermite elements (deflection and rotation at each node), consistent mass, vertical supports
+at nodes. Sections may change from element to element.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+
+@dataclass(frozen=True)
+class BeamMesh:
+    """Nodes along the deck [m], element properties, supported node indices."""
+
+    x: np.ndarray  # (n_nodes,)
+    bending_stiffness: np.ndarray  # (n_elements,) [N m2]
+    mass_per_length: np.ndarray  # (n_elements,) [kg/m]
+    supports: np.ndarray  # node indices with w = 0
+
+    @property
+    def length(self) -> float:
+        return float(self.x[-1] - self.x[0])
+
+    @property
+    def support_positions(self) -> np.ndarray:
+        return self.x[self.supports]
+
+
+def mesh_spans(spans: list[float], bending_stiffness: list[float], mass_per_length: list[float], elements_per_span: int = 24) -> BeamMesh:
+    """A continuous beam over `spans` [m], supported at both ends and between spans; one section per span."""
+    if not (len(spans) == len(bending_stiffness) == len(mass_per_length)) or not spans:
+        raise ValueError("one bending stiffness and one mass per length per span")
+    nodes = [0.0]
+    EI, m, supports = [], [], [0]
+    for L, k, mu in zip(spans, bending_stiffness, mass_per_length):
+        start = nodes[-1]
+        nodes.extend(start + L * np.arange(1, elements_per_span + 1) / elements_per_span)
+        EI.extend([k] * elements_per_span)
+        m.extend([mu] * elements_per_span)
+        supports.append(len(nodes) - 1)
+    return BeamMesh(np.array(nodes), np.array(EI), np.array(m), np.array(supports))
+
+
+def element_matrices(EI: float, m: float, l: float) -> tuple[np.ndarray, np.ndarray]:
+    """Stiffness and consistent mass of a cubic Hermite beam element, DOFs (w1, t1, w2, t2).
+
+    Przemieniecki, Theory of Matrix Structural Analysis (1968), eqs. 5.116 and 11.41.
+    """
+    k = EI / l**3 * np.array([[12, 6 * l, -12, 6 * l], [6 * l, 4 * l**2, -6 * l, 2 * l**2], [-12, -6 * l, 12, -6 * l], [6 * l, 2 * l**2, -6 * l, 4 * l**2]])
+    mm = m * l / 420 * np.array(
+        [[156, 22 * l, 54, -13 * l], [22 * l, 4 * l**2, 13 * l, -3 * l**2], [54, 13 * l, 156, -22 * l], [-13 * l, -3 * l**2, -22 * l, 4 * l**2]]
+    )
+    return k, mm
+
+
+def assemble(mesh: BeamMesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Global K and M on the free DOFs, and the indices of those DOFs in the full vector."""
+    n = 2 * mesh.x.size
+    K = np.zeros((n, n))
+    M = np.zeros((n, n))
+    for e, l in enumerate(np.diff(mesh.x)):
+        k, mm = element_matrices(mesh.bending_stiffness[e], mesh.mass_per_length[e], l)
+        dofs = np.arange(2 * e, 2 * e + 4)
+        K[np.ix_(dofs, dofs)] += k
+        M[np.ix_(dofs, dofs)] += mm
+    free = np.setdiff1d(np.arange(n), 2 * mesh.supports)
+    return K[np.ix_(free, free)], M[np.ix_(free, free)], free
+
+
+def _hermite(mesh: BeamMesh, x: np.ndarray, derivative: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """Element index and the 4 Hermite weights (or their x-derivatives) at positions x."""
+    x = np.clip(np.asarray(x, dtype=float), mesh.x[0], mesh.x[-1])
+    e = np.clip(np.searchsorted(mesh.x, x, side="right") - 1, 0, mesh.x.size - 2)
+    l = mesh.x[e + 1] - mesh.x[e]
+    s = (x - mesh.x[e]) / l
+    if derivative == 0:
+        w = np.stack([1 - 3 * s**2 + 2 * s**3, l * (s - 2 * s**2 + s**3), 3 * s**2 - 2 * s**3, l * (-(s**2) + s**3)], axis=1)
+    else:
+        w = np.stack([(-6 * s + 6 * s**2) / l, 1 - 4 * s + 3 * s**2, (6 * s - 6 * s**2) / l, -2 * s + 3 * s**2], axis=1)
+    return e, w
+
+
+def interpolate(mesh: BeamMesh, vectors: np.ndarray, x: np.ndarray, derivative: int = 0) -> np.ndarray:
+    """Field values at x for full DOF vectors (n_vectors, 2 n_nodes): (len(x), n_vectors)."""
+    e, w = _hermite(mesh, x, derivative)
+    dofs = 2 * e[:, None] + np.arange(4)[None, :]  # (n_x, 4)
+    return np.einsum("xk,vxk->xv", w, vectors[:, dofs])
+
+
+@dataclass(frozen=True)
+class FEModes:
+    """Mass-normalised bending modes of a beam mesh."""
+
+    mesh: BeamMesh
+    frequencies: np.ndarray  # [Hz]
+    vectors: np.ndarray  # (n_modes, 2 n_nodes), zero at the supports
+
+    def shapes(self, x: np.ndarray) -> np.ndarray:
+        """Mode shapes at x, (len(x), n_modes) [1/sqrt(kg)]; zero off the deck."""
+        x = np.atleast_1d(np.asarray(x, dtype=float))
+        on = (x >= self.mesh.x[0]) & (x <= self.mesh.x[-1])
+        return np.where(on[:, None], interpolate(self.mesh, self.vectors, x), 0.0)
+
+
+def modes(mesh: BeamMesh, n_modes: int) -> FEModes:
+    """The n_modes lowest bending modes, normalised to unit modal mass."""
+    K, M, free = assemble(mesh)
+    n_modes = min(n_modes, free.size)
+    values, vectors = scipy.linalg.eigh(K, M, subset_by_index=[0, n_modes - 1])
+    full = np.zeros((n_modes, 2 * mesh.x.size))
+    full[:, free] = vectors.T
+    # sign convention: the largest deflection of each mode positive
+    deflections = full[:, 0::2]
+    signs = np.sign(deflections[np.arange(n_modes), np.argmax(np.abs(deflections), axis=1)])
+    return FEModes(mesh, np.sqrt(np.maximum(values, 0.0)) / (2 * np.pi), full * signs[:, None])
+
+
+def unit_load_vector(mesh: BeamMesh, a: float) -> np.ndarray:
+    """Consistent nodal load vector (full DOFs) of a unit downward force at a."""
+    e, w = _hermite(mesh, np.array([a]))
+    f = np.zeros(2 * mesh.x.size)
+    f[2 * e[0] : 2 * e[0] + 4] = w[0]
+    return f
+
+
+def deflection_influence(mesh: BeamMesh, points: np.ndarray, a: np.ndarray) -> np.ndarray:
+    """Deflection at each point due to a unit force at each a, (len(points), len(a)) [m/N].
+
+    By Maxwell's reciprocity it is the deflection at a under a unit force at the point: one
+    static solve per point.
+    """
+    K, _, free = assemble(mesh)
+    loads = np.array([unit_load_vector(mesh, p)[free] for p in np.atleast_1d(points)])
+    solution = np.zeros((loads.shape[0], 2 * mesh.x.size))
+    solution[:, free] = scipy.linalg.solve(K, loads.T, assume_a="sym").T
+    return interpolate(mesh, solution, np.atleast_1d(a)).T
