@@ -45,14 +45,18 @@ def mesh_spans(spans: list[float], bending_stiffness: list[float], mass_per_leng
     return BeamMesh(np.array(nodes), np.array(EI), np.array(m), np.array(supports))
 
 
-def element_matrices(EI: float, m: float, l: float) -> tuple[np.ndarray, np.ndarray]:
+def element_matrices(EI: float, m: float, h: float) -> tuple[np.ndarray, np.ndarray]:
     """Stiffness and consistent mass of a cubic Hermite beam element, DOFs (w1, t1, w2, t2).
 
     Przemieniecki, Theory of Matrix Structural Analysis (1968), eqs. 5.116 and 11.41.
+
+    Args:
+        EI (float): bending stiffness [N m2]. m (float): mass per length [kg/m].
+        h (float): element length [m].
     """
-    k = EI / l**3 * np.array([[12, 6 * l, -12, 6 * l], [6 * l, 4 * l**2, -6 * l, 2 * l**2], [-12, -6 * l, 12, -6 * l], [6 * l, 2 * l**2, -6 * l, 4 * l**2]])
-    mm = m * l / 420 * np.array(
-        [[156, 22 * l, 54, -13 * l], [22 * l, 4 * l**2, 13 * l, -3 * l**2], [54, 13 * l, 156, -22 * l], [-13 * l, -3 * l**2, -22 * l, 4 * l**2]]
+    k = EI / h**3 * np.array([[12, 6 * h, -12, 6 * h], [6 * h, 4 * h**2, -6 * h, 2 * h**2], [-12, -6 * h, 12, -6 * h], [6 * h, 2 * h**2, -6 * h, 4 * h**2]])
+    mm = m * h / 420 * np.array(
+        [[156, 22 * h, 54, -13 * h], [22 * h, 4 * h**2, 13 * h, -3 * h**2], [54, 13 * h, 156, -22 * h], [-13 * h, -3 * h**2, -22 * h, 4 * h**2]]
     )
     return k, mm
 
@@ -62,8 +66,8 @@ def assemble(mesh: BeamMesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     n = 2 * mesh.x.size
     K = np.zeros((n, n))
     M = np.zeros((n, n))
-    for e, l in enumerate(np.diff(mesh.x)):
-        k, mm = element_matrices(mesh.bending_stiffness[e], mesh.mass_per_length[e], l)
+    for e, h in enumerate(np.diff(mesh.x)):
+        k, mm = element_matrices(mesh.bending_stiffness[e], mesh.mass_per_length[e], h)
         dofs = np.arange(2 * e, 2 * e + 4)
         K[np.ix_(dofs, dofs)] += k
         M[np.ix_(dofs, dofs)] += mm
@@ -75,12 +79,12 @@ def _hermite(mesh: BeamMesh, x: np.ndarray, derivative: int = 0) -> tuple[np.nda
     """Element index and the 4 Hermite weights (or their x-derivatives) at positions x."""
     x = np.clip(np.asarray(x, dtype=float), mesh.x[0], mesh.x[-1])
     e = np.clip(np.searchsorted(mesh.x, x, side="right") - 1, 0, mesh.x.size - 2)
-    l = mesh.x[e + 1] - mesh.x[e]
-    s = (x - mesh.x[e]) / l
+    h = mesh.x[e + 1] - mesh.x[e]
+    s = (x - mesh.x[e]) / h
     if derivative == 0:
-        w = np.stack([1 - 3 * s**2 + 2 * s**3, l * (s - 2 * s**2 + s**3), 3 * s**2 - 2 * s**3, l * (-(s**2) + s**3)], axis=1)
+        w = np.stack([1 - 3 * s**2 + 2 * s**3, h * (s - 2 * s**2 + s**3), 3 * s**2 - 2 * s**3, h * (-(s**2) + s**3)], axis=1)
     else:
-        w = np.stack([(-6 * s + 6 * s**2) / l, 1 - 4 * s + 3 * s**2, (6 * s - 6 * s**2) / l, -2 * s + 3 * s**2], axis=1)
+        w = np.stack([(-6 * s + 6 * s**2) / h, 1 - 4 * s + 3 * s**2, (6 * s - 6 * s**2) / h, -2 * s + 3 * s**2], axis=1)
     return e, w
 
 

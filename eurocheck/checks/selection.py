@@ -3,13 +3,17 @@
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
 
 from eurocheck.checks.rules import RuleFileError, RuleSet, load_rule_file, parse_limit
 from eurocheck.config.loader import DEFAULT_RULE_SETS as DEFAULT_SETS
 from eurocheck.config.loader import Case
 from eurocheck.errors import InputError, Problem
 from eurocheck.resources import shipped_rule_files
+
+
+class _LimitProblem(Exception):
+    """A bad override limit; the message says what is wrong with it."""
+
 
 def shipped_rule_sets() -> dict[str, RuleSet]:
     """Every rule set shipped in rules/, by id."""
@@ -74,13 +78,9 @@ def apply_overrides(case: Case, chosen: list[RuleSet]) -> list[RuleSet]:
         is_expression = override.limit_expression is not None
         text = override.limit_expression if is_expression else override.limit
         field = "limit_expression" if is_expression else "limit"
-
-        class _Fail(Exception):
-            pass
-
         try:
-            limit = parse_limit(lambda message: _Fail(message), text, is_expression, rule.tables, rule.quantity)
-        except _Fail as exc:
+            limit = parse_limit(_LimitProblem, text, is_expression, rule.tables, rule.quantity)
+        except _LimitProblem as exc:
             problems.append(Problem(file, f"{key}.{field}", f"a limit for {rule.quantity} ({rule.display_unit})", str(exc)))
             continue
         replaced[rule.id] = dataclasses.replace(
@@ -93,8 +93,3 @@ def apply_overrides(case: Case, chosen: list[RuleSet]) -> list[RuleSet]:
     if problems:
         raise InputError(problems)
     return [dataclasses.replace(rs, rules=tuple(replaced.get(r.id, r) for r in rs.rules)) for rs in chosen]
-
-
-def describe(rule_sets: list[RuleSet]) -> list[str]:
-    """One line per rule set, for the terminal and the report."""
-    return [f"{rs.id}: {rs.title} ({Path(rs.file).name})" for rs in rule_sets]

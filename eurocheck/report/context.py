@@ -213,7 +213,7 @@ def build(result: AnalysisResult, checks: list[CheckResult], rule_sets: list[Rul
             "solver": (
                 "Moving constant axle loads, modal superposition. Each modal equation is solved in closed form: every axle adds a "
                 "forced harmonic and a free vibration that starts it from rest, both summed exactly on a uniform time grid "
-                f"(step {1e3 * result.trains[0].sweep.time_step:.3f} ms, {8} samples per period of the highest frequency); the "
+                f"(step {1e3 * result.trains[0].sweep.time_step:.3f} ms, {SAMPLES_PER_PERIOD} samples per period of the highest frequency); the "
                 "maxima between samples are located by exact evaluation of the same closed form. The free vibration after the "
                 "last axle leaves is followed until it can no longer exceed the maximum found."
             ),
