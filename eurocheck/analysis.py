@@ -31,10 +31,11 @@ class TrainResponse:
 
     train: AxleTrain
     sweep: SweepResult
-    static_displacement: np.ndarray  # per output point [m]
+    static_displacement: np.ndarray  # per output point, same modes at rest [m]
     phi_dyn: float  # max over speeds and points of max|y_dyn| / y_stat - 1 [-]
     phi_dyn_speed: float  # [m/s]
     phi_dyn_x: float  # [m]
+    static_deflection_exact: float  # largest static deflection at the output points, beam formula [m]
 
 
 @dataclass(frozen=True)
@@ -61,6 +62,11 @@ class AnalysisResult:
     lm71: Lm71Response
     histories: dict[str, TimeHistory]  # governing time histories by response name
     notes: tuple[str, ...]
+    phi_double_prime: float  # EN 1991-2 Annex C, track irregularities, v > 22 m/s [-]
+
+    def design_factor(self, response: TrainResponse) -> float:
+        """1 + phi'_dyn + phi''/2 for a train (EN 1991-2 6.4.6.5(3)) [-]."""
+        return 1.0 + response.phi_dyn + 0.5 * self.phi_double_prime
 
     @property
     def max_mode_frequency(self) -> float:
@@ -126,7 +132,8 @@ def _train_response(beam: SimplySupportedBeam, case: Case, train: AxleTrain, spe
     static = train_static_maxima(beam, train, points)
     ratio = result.displacement_max / static[None, :]
     i, k = np.unravel_index(np.argmax(ratio), ratio.shape)
-    return TrainResponse(train, result, static, float(ratio[i, k] - 1.0), float(result.speeds[i]), float(points[k]))
+    exact = float(train_static_maxima(beam, train, points, exact=True).max())
+    return TrainResponse(train, result, static, float(ratio[i, k] - 1.0), float(result.speeds[i]), float(points[k]), exact)
 
 
 def lm71_response(case: Case, beam: SimplySupportedBeam) -> Lm71Response:
@@ -185,4 +192,5 @@ def run(case: Case, progress: Callable[[str], None] | None = None) -> AnalysisRe
         lm71=lm71_response(case, beam),
         histories=histories,
         notes=tuple(notes),
+        phi_double_prime=en1991_2.phi_double_prime(case.speed_max, en1991_2.L_Phi_simply_supported(case.span), n0),
     )

@@ -107,6 +107,9 @@ def result_document(result: AnalysisResult, checks: list[CheckResult]) -> dict:
                 "static_displacement_max_m": float(r.static_displacement.max()),
                 "phi_dyn": r.phi_dyn,
                 "phi_dyn_speed_kmh": round(r.phi_dyn_speed * 3.6, 6),
+                "static_deflection_exact_m": r.static_deflection_exact,
+                "design_factor": result.design_factor(r),
+                "design_deflection_m": result.design_factor(r) * r.static_deflection_exact,
             }
             for r in result.trains
         ],
@@ -119,6 +122,7 @@ def result_document(result: AnalysisResult, checks: list[CheckResult]) -> dict:
             "Phi_name": result.lm71.Phi_name,
             "L_Phi_m": result.lm71.L_Phi,
         },
+        "phi_double_prime": result.phi_double_prime,
         "notes": list(result.notes),
         "resolved_inputs": _resolved_inputs(result),
     }

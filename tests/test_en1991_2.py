@@ -1,5 +1,6 @@
 """EN 1991-2 clause functions against hand calculations of the published formulas (standards.md)."""
 
+import numpy as np
 import pytest
 
 from eurocheck.codes import en1991_2 as en
@@ -53,3 +54,16 @@ def test_acceleration_frequency_limit():
     """EN 1990 A2.4.4.2.1(4)P: frequencies up to the greater of 30 Hz, 1.5 n0 and n3."""
     assert en.acceleration_frequency_limit(5.0, 45.0) == 45.0
     assert en.acceleration_frequency_limit(2.0, 18.0) == 30.0
+
+
+def test_annex_c_dynamic_increments():
+    """EN 1991-2 Annex C (standards.md): phi' = K/(1 - K + K^4) below K = 0.76, else 1.325; phi'' by hand
+    for L = 20 m, n0 = 5 Hz: (1/100) [56 e^-4 + 50 (100/80 - 1) e^-1] = 0.0562; alpha = v/22 below 22 m/s."""
+    K = en.K_annex_c(50.0, 20.0, 5.0)
+    assert K == pytest.approx(0.25)
+    assert en.phi_prime(K) == pytest.approx(0.25 / (1 - 0.25 + 0.25**4))
+    assert en.phi_prime(0.8) == 1.325
+    expected = (56 * np.exp(-4) + 50 * 0.25 * np.exp(-1)) / 100
+    assert en.phi_double_prime(80.0, 20.0, 5.0) == pytest.approx(expected)
+    assert en.phi_double_prime(11.0, 20.0, 5.0) == pytest.approx(expected / 2)
+    assert en.phi_double_prime(80.0, 40.0, 0.5) == 0.0  # negative bracket clipped to zero

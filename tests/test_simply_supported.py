@@ -86,3 +86,15 @@ def test_modes_up_to():
     n1 = float(natural_frequency(1, L, EI, m))
     assert list(modes_up_to(L, EI, m, 9 * n1)) == [1, 2, 3]
     assert list(modes_up_to(L, EI, m, 0.5 * n1)) == [1]
+
+
+def test_exact_static_maximum_of_a_train():
+    """One axle: P L^3 / (48 EI) at midspan (Roark Table 8.1 case 1e); two axles 4 m apart centred on
+    midspan: 2 P a (3 L^2 - 4 a^2) / (48 EI) with a = 8 m, the largest midspan deflection."""
+    beam = SimplySupportedBeam(L, m, EI, np.arange(1, 4), np.zeros(3))
+    one = AxleTrain("one", np.array([0.0]), np.array([1e5]))
+    assert train_static_maxima(beam, one, np.array([L / 2]), step=0.01, exact=True)[0] == pytest.approx(1e5 * L**3 / (48 * EI), rel=1e-9)
+    pair = AxleTrain("pair", np.array([0.0, 4.0]), np.array([1e5, 1e5]))
+    a = 8.0
+    expected = 2 * 1e5 * a * (3 * L**2 - 4 * a**2) / (48 * EI)
+    assert train_static_maxima(beam, pair, np.array([L / 2]), step=0.01, exact=True)[0] == pytest.approx(expected, rel=1e-6)

@@ -145,3 +145,39 @@ def speed_max_factor() -> float:
     EN 1991-2:2003, 6.4.6.2(1) (1.2 x maximum line speed).
     """
     return 1.2
+
+
+def K_annex_c(v: float, L_Phi: float, n0: float) -> float:
+    """Speed parameter K of Annex C [-].
+
+    EN 1991-2:2003, Annex C (K = v / (2 L_Phi n0), as quoted in standards.md [public]).
+
+    Args:
+        v (float): speed [m/s]. L_Phi (float): determinant length [m]. n0 (float): first natural frequency [Hz].
+    """
+    return v / (2.0 * L_Phi * n0)
+
+
+def phi_prime(K: float) -> float:
+    """Dynamic increment phi' for real trains on perfect track [-].
+
+    EN 1991-2:2003, Annex C (K / (1 - K + K^4) for K < 0.76, else 1.325; standards.md [public]).
+
+    Args:
+        K (float): speed parameter from `K_annex_c` [-].
+    """
+    return K / (1.0 - K + K**4) if K < 0.76 else 1.325
+
+
+def phi_double_prime(v: float, L_Phi: float, n0: float) -> float:
+    """Dynamic increment phi'' for track irregularities [-].
+
+    EN 1991-2:2003, Annex C ((alpha/100) [56 exp(-(L/10)^2) + 50 (L n0/80 - 1) exp(-(L/20)^2)],
+    not below zero, alpha = v/22 for v <= 22 m/s, else 1; standards.md [public]).
+
+    Args:
+        v (float): speed [m/s]. L_Phi (float): determinant length [m]. n0 (float): first natural frequency [Hz].
+    """
+    alpha = v / 22.0 if v <= 22.0 else 1.0
+    value = alpha / 100.0 * (56.0 * np.exp(-((L_Phi / 10.0) ** 2)) + 50.0 * (L_Phi * n0 / 80.0 - 1.0) * np.exp(-((L_Phi / 20.0) ** 2)))
+    return float(max(value, 0.0))

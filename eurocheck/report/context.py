@@ -111,10 +111,29 @@ def _train_rows(result: AnalysisResult) -> list[dict]:
                 "static": format_quantity(r.static_displacement.max() * 1e3, "mm", 3),
                 "phi_dyn": f"{r.phi_dyn:.3f}",
                 "phi_dyn_speed": kmh(r.phi_dyn_speed),
+                "static_exact": format_quantity(r.static_deflection_exact * 1e3, "mm", 3),
+                "design_factor": f"{result.design_factor(r):.3f}",
+                "design_deflection": format_quantity(result.design_factor(r) * r.static_deflection_exact * 1e3, "mm", 3),
+                "design_deflection_value": result.design_factor(r) * r.static_deflection_exact,
                 "resonance": ", ".join(f"{v * 3.6:.0f}" for v in _resonance_speeds(result, r.train) if result.case.speed_min <= v <= result.case.speed_max * 1.0000001),
             }
         )
     return rows
+
+
+def _design_effect(result: AnalysisResult) -> dict:
+    """EN 1991-2 6.4.6.5(3) in deflection terms: (1 + phi'_dyn + phi''/2) x train against Phi x LM71."""
+    rows = _train_rows(result)
+    worst = max(rows, key=lambda r: r["design_deflection_value"])
+    lm71 = result.lm71.deflection
+    governs = "the dynamic analysis (" + worst["train"] + ")" if worst["design_deflection_value"] > lm71 else f"α·{result.lm71.Phi_name.replace('Phi', 'Φ')}·LM71"
+    return {
+        "phi_double_prime": f"{result.phi_double_prime:.4f}",
+        "lm71": format_quantity(lm71 * 1e3, "mm", 3),
+        "worst_train": worst["train"],
+        "worst": worst["design_deflection"],
+        "governs": governs,
+    }
 
 
 def _resonance_speeds(result: AnalysisResult, train) -> list[float]:
@@ -237,6 +256,7 @@ def build(result: AnalysisResult, checks: list[CheckResult], rule_sets: list[Rul
             "phi_dyn": "φ'dyn = max|y_dyn| / max y_stat − 1 at the same point for the same train, y_stat from the same modes at rest.",
         },
         "trains": _train_rows(result),
+        "design_effect": _design_effect(result),
         "figures": _figures(result, checks),
         "notes": list(result.notes),
         "n0": f"{result.n0:.3f} Hz",

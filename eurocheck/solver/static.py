@@ -73,11 +73,12 @@ def lm71_deflection(L: float, EI: float, n_positions: int = 801, n_points: int =
     return StaticMaximum(value=float(w[i, k]), x=float(x[k]), position=float(first[i] + en1991_2.LM71_CLEAR_DISTANCE))
 
 
-def train_static_maxima(beam: SimplySupportedBeam, train: AxleTrain, points: np.ndarray, step: float | None = None) -> np.ndarray:
-    """Largest quasi-static displacement of the modal model under `train`, per point [m].
+def train_static_maxima(beam: SimplySupportedBeam, train: AxleTrain, points: np.ndarray, step: float | None = None, exact: bool = False) -> np.ndarray:
+    """Largest static displacement under `train` at each point, over all train positions [m].
 
-    Uses the same retained modes as the dynamic analysis (q_j = F_j / (M_j omega_j^2)), so
-    that phi'_dyn = max|y_dyn| / max y_stat - 1 measures dynamics alone.
+    With `exact=False` the retained modes of the dynamic analysis are used (q_j = F_j / (M_j
+    omega_j^2)), so that phi'_dyn = max|y_dyn| / max y_stat - 1 measures dynamics alone; with
+    `exact=True` the beam formula (`point_load_deflection`), for design effects.
 
     Args:
         beam: modal model. train: axle offsets [m] and loads [N].
@@ -88,10 +89,14 @@ def train_static_maxima(beam: SimplySupportedBeam, train: AxleTrain, points: np.
     L = beam.span
     h = step if step is not None else L / 2000.0
     head = np.arange(0.0, train.length + L + h, h)
-    flexibility = beam.modal_static_flexibility() * beam.shapes(points)  # (n_points, n_modes)
+    if exact:
+        influence = lambda a: point_load_deflection(points[:, None], a[None, :], L, beam.bending_stiffness)  # noqa: E731
+    else:
+        flexibility = beam.modal_static_flexibility() * beam.shapes(points)  # (n_points, n_modes)
+        influence = lambda a: flexibility @ beam.shapes(a).T  # noqa: E731
     y = np.zeros((points.size, head.size))
     for offset, load in zip(train.offsets, train.loads):
         i0 = int(np.searchsorted(head, offset))
         i1 = int(np.searchsorted(head, offset + L, side="right"))
-        y[:, i0:i1] += load * flexibility @ beam.shapes(head[i0:i1] - offset).T
+        y[:, i0:i1] += load * influence(head[i0:i1] - offset)
     return np.abs(y).max(axis=1)
