@@ -72,6 +72,12 @@ class AnalysisResult:
     def max_mode_frequency(self) -> float:
         return float(self.beam.frequencies.max())
 
+    @property
+    def first_omitted_mode_frequency(self) -> float:
+        """Frequency of the next mode after the retained ones [Hz]."""
+        beam = self.beam
+        return float(natural_frequency(int(beam.mode_numbers.max()) + 1, beam.span, beam.bending_stiffness, beam.mass_per_length))
+
 
 def build_beam(case: Case, damping: Damping) -> tuple[SimplySupportedBeam, float, float, float]:
     """The modal beam, n0, n3 and the EN 1990 A2 frequency limit [Hz]."""
@@ -168,10 +174,11 @@ def run(case: Case, progress: Callable[[str], None] | None = None) -> AnalysisRe
             "free vibration after the trains left was followed for 50 fundamental periods and could still exceed the "
             f"maxima found ({', '.join(incomplete)}); with so little damping the maxima are lower bounds"
         )
-    if float(beam.frequencies.max()) < limit * (1 - 1e-9):
+    next_mode = float(natural_frequency(int(beam.mode_numbers.max()) + 1, case.span, beam.bending_stiffness, case.mass_per_length))
+    if next_mode <= limit:
         notes.append(
-            f"analysis.modes = {case.modes} retains modes up to {beam.frequencies.max():.2f} Hz, below the "
-            f"{limit:.2f} Hz that EN 1990 A2.4.4.2.1(4)P asks for"
+            f"analysis.modes = {case.modes} leaves out the mode at {next_mode:.2f} Hz, within the {limit:.2f} Hz "
+            "that EN 1990 A2.4.4.2.1(4)P asks the analysis to include"
         )
     histories = {}
     acc = max(responses, key=lambda r: r.sweep.acceleration_max.max())

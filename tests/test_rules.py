@@ -129,6 +129,17 @@ def test_unmet_precondition_is_not_evaluated_never_pass(tmp_path, write_toml):
     results = {r.rule.id: r for r in evaluate([rule_set], result)}
     check = results["EN1990-A2.deck-acceleration.ballasted"]
     assert check.status == NOT_EVALUATED and "max(30 Hz, 1.5 n0, n3)" in check.reason
-    assert any("below the" in note for note in result.notes)
+    assert any("leaves out the mode" in note for note in result.notes)
     others = [r for r in results.values() if r.status not in (NOT_APPLICABLE, NOT_EVALUATED)]
     assert verdict(list(results.values())) in ("NOT VERIFIED", "FAIL") and all(r.status == PASS for r in others)
+
+
+def test_frequency_range_is_met_when_the_next_mode_lies_above_it(write_toml):
+    """EN 1990 A2.4.4.2.1(4)P: every mode up to max(30 Hz, 1.5 n0, n3). An 80 m span with n0 = 1.56 Hz
+    (n_j = j^2 n0) needs modes 1-4 (25 Hz); mode 5 at 39 Hz lies above 30 Hz, so the default
+    selection meets the requirement although its highest mode is below 30 Hz."""
+    case = load(write_toml(MINIMAL.replace('span = "20 m"', 'span = "80 m"').replace('natural_frequency = "5 Hz"', 'natural_frequency = "1.5625 Hz"')))
+    result = analysis.run(case)
+    assert list(result.beam.mode_numbers) == [1, 2, 3, 4]
+    check = {c.rule.id: c for c in evaluate([shipped_rule_sets()["EN1990-A2"]], result)}["EN1990-A2.deck-acceleration.ballasted"]
+    assert check.status in (PASS, FAIL) and not result.notes

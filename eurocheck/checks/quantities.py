@@ -139,6 +139,7 @@ NAMED_INPUTS: dict[str, NamedInput] = {
         NamedInput("n0", "Hz", "first natural bending frequency", lambda r: r.n0),
         NamedInput("n3", "Hz", "third natural bending frequency", lambda r: r.n3),
         NamedInput("max_mode_frequency", "Hz", "highest frequency among the retained modes", lambda r: r.max_mode_frequency),
+        NamedInput("first_omitted_mode_frequency", "Hz", "frequency of the lowest mode left out of the analysis", lambda r: r.first_omitted_mode_frequency),
         NamedInput("line_speed", "m/s", "maximum line speed at the site", lambda r: r.case.max_speed),
         NamedInput("speed_max", "m/s", "highest speed analysed", lambda r: r.case.speed_max),
         NamedInput("classification_factor", "", "classification factor alpha", lambda r: r.case.classification_factor),

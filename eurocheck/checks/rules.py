@@ -18,7 +18,7 @@ A rule file is TOML:
     # limit_expression = "span / 600"        # an expression over named inputs (and tables)
     applies_when = { track_type = "ballasted" }   # value or list of values per named input
     topic = "deck-acceleration"              # optional: rules of other sets checking the same thing
-    requires = "max_mode_frequency >= max('30 Hz', 1.5 * n0, n3)"   # else NOT EVALUATED
+    requires = "first_omitted_mode_frequency > max('30 Hz', 1.5 * n0, n3)"   # else NOT EVALUATED
     requires_text = "..."                    # said when `requires` is not met
     source = "..."
     confidence = "seed"                      # seed | public | verify

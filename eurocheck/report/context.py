@@ -238,8 +238,9 @@ def build(result: AnalysisResult, checks: list[CheckResult], rule_sets: list[Rul
             ),
             "modes": _mode_rows(result),
             "modes_text": (
-                f"{result.beam.mode_numbers.size} mode(s), up to {result.max_mode_frequency:.2f} Hz. EN 1990 A2.4.4.2.1(4)P asks for "
-                f"frequencies up to max(30 Hz, 1.5 n0, n3) = {result.frequency_limit:.2f} Hz."
+                f"{result.beam.mode_numbers.size} mode(s), up to {result.max_mode_frequency:.2f} Hz (next mode "
+                f"{result.first_omitted_mode_frequency:.2f} Hz). EN 1990 A2.4.4.2.1(4)P asks for every mode up to "
+                f"max(30 Hz, 1.5 n0, n3) = {result.frequency_limit:.2f} Hz."
             ),
             "damping": f"ζ = {100 * result.damping.ratio:.3f} % for every mode: {result.damping.source}.",
             "speeds": (
