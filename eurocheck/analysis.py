@@ -34,7 +34,6 @@ class TrainResponse:
     static_displacement: np.ndarray  # per output point, same modes at rest [m]
     phi_dyn: float  # max over speeds and points of max|y_dyn| / y_stat - 1 [-]
     phi_dyn_speed: float  # [m/s]
-    phi_dyn_x: float  # [m]
     static_deflection_exact: float  # largest static deflection at the output points, beam formula [m]
 
 
@@ -139,7 +138,7 @@ def _train_response(beam: SimplySupportedBeam, case: Case, train: AxleTrain, spe
     ratio = result.displacement_max / static[None, :]
     i, k = np.unravel_index(np.argmax(ratio), ratio.shape)
     exact = float(train_static_maxima(beam, train, points, exact=True).max())
-    return TrainResponse(train, result, static, float(ratio[i, k] - 1.0), float(result.speeds[i]), float(points[k]), exact)
+    return TrainResponse(train, result, static, float(ratio[i, k] - 1.0), float(result.speeds[i]), exact)
 
 
 def lm71_response(case: Case, beam: SimplySupportedBeam) -> Lm71Response:

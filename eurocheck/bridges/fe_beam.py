@@ -25,10 +25,6 @@ class BeamMesh:
     def length(self) -> float:
         return float(self.x[-1] - self.x[0])
 
-    @property
-    def support_positions(self) -> np.ndarray:
-        return self.x[self.supports]
-
 
 def mesh_spans(spans: list[float], bending_stiffness: list[float], mass_per_length: list[float], elements_per_span: int = 24) -> BeamMesh:
     """A continuous beam over `spans` [m], supported at both ends and between spans; one section per span."""

@@ -37,24 +37,22 @@ class Setting:
 
 @dataclass(frozen=True)
 class Damping:
-    """Damping ratio used for every mode, with the parts it was built from [-]."""
+    """Damping ratio used for every mode [-] and where it comes from (the parts, for the report)."""
 
     ratio: float
-    table_value: float | None  # EN 1991-2 Table 6.6 [-]
-    additional: float | None  # Delta zeta, EN 1991-2 eq. 6.13 [-]
     source: str
 
 
 def damping_for(material: str, span: float, given: float | None) -> Damping:
     """The damping ratio: as given, or EN 1991-2 Table 6.6 plus the additional damping."""
     if given is not None:
-        return Damping(given, None, None, "given in the input (used as is: no Table 6.6, no additional damping)")
+        return Damping(given, "given in the input (used as is: no Table 6.6, no additional damping)")
     table = en1991_2.zeta_lower_bound(material, span)
     extra = en1991_2.delta_zeta(span)
     source = f"EN 1991-2:2003 Table 6.6 ({material.replace('_', ' ')}, L = {span:g} m): {table:.3f} %"
     if extra > 0:
         source += f" + additional damping for L < 30 m, eq. (6.13): {extra:.3f} %"
-    return Damping((table + extra) / 100.0, table / 100.0, extra / 100.0, source)
+    return Damping((table + extra) / 100.0, source)
 
 
 @dataclass(frozen=True)

@@ -210,7 +210,7 @@ def _exponential_sums(rate, event_times, amplitudes, dt, n_samples, seg_len) -> 
         amplitudes: (n_rows, n_events) complex.
         dt: grid step [s]; n_samples: grid length; seg_len: from `segment_length`.
     """
-    n_rows, n_events = event_times.shape
+    n_rows = event_times.shape[0]
     n_seg = -(-n_samples // seg_len)
     sample = np.ceil(event_times / dt - 1e-9).astype(np.int64)
     segment = sample // seg_len
