@@ -15,6 +15,10 @@ is benchmarks/startup_20m.toml (the sweep of benchmarks/hslm_sweep.py as a bridg
 3. the first run on a fresh install: a fresh, empty NUMBA_CACHE_DIR and XDG_CACHE_HOME (the pint
    cache), wall time of the whole process, the announced compile time and every kernel compiled
    with its signature and time.
+
+Every run has Python's bytecode caches, as a user's Python writes them (PYTHONDONTWRITEBYTECODE,
+which some sandboxes set, is taken out of the runs' environment: without the caches each start
+compiles eurocheck's 120 modules again, 0.3 s on a slow machine).
 """
 
 from __future__ import annotations
@@ -60,8 +64,14 @@ print(json.dumps([m for m in HEAVY if m in sys.modules]), file=sys.__stdout__)
 """
 
 
+def _user_environment(**settings: str) -> dict[str, str]:
+    env = {name: value for name, value in os.environ.items() if name != "PYTHONDONTWRITEBYTECODE"}
+    return {**env, **settings}
+
+
 def _run(args: list[str], env: dict | None = None) -> tuple[float, subprocess.CompletedProcess, float]:
     """Wall time [s], the finished process, and its CPU time (user + system, threads included) [s]."""
+    env = env or _user_environment()
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     done = subprocess.run([sys.executable, *args], capture_output=True, text=True, env=env, check=False)  # exit 1 is a FAIL verdict
@@ -85,7 +95,7 @@ def _line(what: str, runs: list[tuple[float, float]], goal: float) -> str:
 def first_run(case: Path, out: str) -> None:
     """A run on empty numba and pint caches: whole-process time, announcement, kernels compiled."""
     with tempfile.TemporaryDirectory() as numba_cache, tempfile.TemporaryDirectory() as home_cache:
-        env = dict(os.environ, NUMBA_CACHE_DIR=numba_cache, XDG_CACHE_HOME=home_cache)
+        env = _user_environment(NUMBA_CACHE_DIR=numba_cache, XDG_CACHE_HOME=home_cache)
         elapsed, done, cpu = _run(["-m", "eurocheck", str(case), "--no-pdf", "--out", out], env)
         announced = [line for line in done.stderr.splitlines() if "compil" in line]
         print(f"first run, fresh caches: whole process {elapsed:.2f} s wall, {cpu:.2f} s CPU")
@@ -93,7 +103,7 @@ def first_run(case: Path, out: str) -> None:
             print(f"  terminal: {line}")
     with tempfile.TemporaryDirectory() as numba_cache, tempfile.TemporaryDirectory() as home_cache:
         record = Path(home_cache) / "compilations.json"
-        env = dict(os.environ, NUMBA_CACHE_DIR=numba_cache, XDG_CACHE_HOME=home_cache)
+        env = _user_environment(NUMBA_CACHE_DIR=numba_cache, XDG_CACHE_HOME=home_cache)
         code = _RECORD_COMPILATIONS.replace("__RECORD__", repr(str(record)))
         _run(["-c", code, str(case), "--no-pdf", "--out", out], env)
         found = json.loads(record.read_text())

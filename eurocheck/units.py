@@ -2,12 +2,30 @@
 
 from __future__ import annotations
 
+import importlib
 import math
+import sys
 from dataclasses import dataclass
 
-import pint
-from pint import pint_eval
-from pint.util import string_preprocessor
+
+def _import_pint_without_dask():
+    """Import pint without the Dask support it switches on whenever Dask is installed: that import
+    costs 0.3 s of every command line's start-up (issue 12), and eurocheck never gives pint Dask
+    arrays. A None in sys.modules makes importlib.util.find_spec report Dask missing."""
+    if "pint" in sys.modules or "dask" in sys.modules:
+        return
+    sys.modules["dask"] = None
+    try:
+        importlib.import_module("pint")
+    finally:
+        del sys.modules["dask"]
+
+
+_import_pint_without_dask()
+
+import pint  # noqa: E402
+from pint import pint_eval  # noqa: E402
+from pint.util import string_preprocessor  # noqa: E402
 
 
 def _unit_registry() -> pint.UnitRegistry:

@@ -54,10 +54,13 @@ print(json.dumps(sorted(sys.modules)))
 def test_a_moving_load_check_without_pdf_imports_no_report_or_ttbi_libraries():
     """What `eurocheck BRIDGE.toml --no-pdf` imports before its analysis runs: no matplotlib or
     WeasyPrint (only for the PDF), no pandas (only for --json), no scipy.signal and no TTBI
-    solver (only for method = "ttbi")."""
+    solver (only for method = "ttbi"), no scipy.linalg or scipy.sparse (FE girders and TTBI
+    tracks only; the simple span's modes are closed forms) and no Dask (pint would import it
+    whenever it is installed; only `eurocheck study` needs it)."""
     bridge = ROOT / "benchmarks" / "startup_20m.toml"
     done = subprocess.run([sys.executable, "-c", _IMPORTS_OF_A_CHECK, str(bridge)], capture_output=True, text=True, check=True)
     imported = set(json.loads(done.stdout.splitlines()[-1]))
     assert "eurocheck.analysis" in imported and "eurocheck.config.loader" in imported
-    for heavy in ("matplotlib", "weasyprint", "pandas", "scipy.signal", "scipy.stats", "eurocheck.ttbi.simulate", "eurocheck.results_json"):
+    for heavy in ("matplotlib", "weasyprint", "pandas", "scipy.signal", "scipy.stats", "eurocheck.ttbi.simulate", "eurocheck.results_json",
+                  "scipy.linalg", "scipy.sparse", "dask"):
         assert heavy not in imported, heavy

@@ -32,7 +32,8 @@ from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
-import scipy.linalg
+# scipy.linalg is imported in the functions that use it: at the top it would cost every command line
+# 0.2-0.4 s of start-up (issue 12), and most runs never call them.
 
 from eurocheck.bridges import fe_beam
 from eurocheck.bridges.modal import ModalBridge, spline_pieces
@@ -69,6 +70,7 @@ def craig_bampton_reduction(K: np.ndarray, M: np.ndarray, boundary: np.ndarray, 
             the interface DOFs kept as physical coordinates [-]. n_modes (int): fixed-interface
             modes kept, k [-].
     """
+    import scipy.linalg
     n = K.shape[0]
     boundary = np.asarray(boundary, dtype=int)
     interior = np.setdiff1d(np.arange(n), boundary)
@@ -152,6 +154,7 @@ def _numbers(arrays: dict, name: str, fail) -> np.ndarray:
 
 def _matrix(arrays: dict, name: str, fail) -> np.ndarray:
     """A square, symmetric, positive definite matrix."""
+    import scipy.linalg
     A = _numbers(arrays, name, fail)
     if A.ndim != 2 or A.shape[0] != A.shape[1] or not 1 <= A.shape[0] <= MAX_BASIS:
         fail(f"a square '{name}' matrix, 1 to {MAX_BASIS} basis vectors", _size(A))
@@ -204,6 +207,7 @@ def reduced_modal_bridge(data: ReducedData, spans: tuple[float, ...], damping_ra
     """The modes of the reduced model (scipy.linalg.eigh of stiffness and mass, M-orthonormal),
     the first `n_modes` or those up to `frequency_limit` [Hz], as a ModalBridge with vertical and
     lateral shapes at both rails; static flexibility from every mode of the reduced model."""
+    import scipy.linalg
     values, Q = scipy.linalg.eigh(data.stiffness, data.mass)
     frequencies = np.sqrt(np.maximum(values, 0.0)) / (2 * np.pi)
     low = FREQUENCY_RANGE[0]  # no upper bound: the static modes' own frequencies may lie high

@@ -18,7 +18,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
+# scipy.linalg is imported in the functions that use it: at the top it would cost every command line
+# 0.2-0.4 s of start-up (issue 12), and most runs never call them.
 
 
 @dataclass(frozen=True)
@@ -230,6 +231,7 @@ def _field_masses(mesh: BeamMesh, full: np.ndarray) -> dict[str, np.ndarray]:
 
 def modes(mesh: BeamMesh, n_modes: int) -> FEModes:
     """The n_modes lowest modes, normalised to unit modal mass."""
+    import scipy.linalg
     K, M, free = assemble(mesh)
     n_modes = min(n_modes, free.size)
     values, vectors = scipy.linalg.eigh(K, M, subset_by_index=[0, n_modes - 1])
@@ -258,6 +260,7 @@ def deflection_influence(mesh: BeamMesh, points: np.ndarray, a: np.ndarray) -> n
     By Maxwell's reciprocity it is the deflection at a under a unit force at the point: one
     static solve per point.
     """
+    import scipy.linalg
     K, _, free = assemble(mesh)
     loads = np.array([unit_load_vector(mesh, p)[free] for p in np.atleast_1d(points)])
     solution = np.zeros((loads.shape[0], mesh.n_dofs))
@@ -271,6 +274,7 @@ def end_rotation_influence(mesh: BeamMesh, a: np.ndarray) -> np.ndarray:
 
     By reciprocity it is the deflection at a under a unit moment at the end: one solve per end.
     """
+    import scipy.linalg
     K, _, free = assemble(mesh)
     n_last = mesh.x.size - 1
     end_dofs = [1, mesh.element_dofs()[n_last - 1, 3]]

@@ -12,7 +12,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
+# scipy.linalg is imported in the functions that use it: at the top it would cost every command line
+# 0.2-0.4 s of start-up (issue 12), and most runs never call them.
 
 #: Track gauge over which deck twist is measured (EN 1990:2002+A1:2005, A2.4.4.2.2(2)) [m].
 TWIST_GAUGE = 1.435
@@ -81,6 +82,7 @@ def simple_span_modes(L: float, m: float, EI: float, EI_y: float | None, GJ: flo
             (None: no torsion). e_y, e_z (float): mass centre from the shear centre [m].
         j_max (int): highest harmonic [-].
     """
+    import scipy.linalg
     fields = ["w"] + (["v"] if EI_y is not None else []) + (["phi"] if GJ is not None else [])
     out_j, out_f, out_a, out_d = [], [], [], []
     for j in range(1, j_max + 1):

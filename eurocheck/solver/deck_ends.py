@@ -22,7 +22,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.linalg
+# scipy.linalg is imported in the functions that use it: at the top it would cost every command line
+# 0.2-0.4 s of start-up (issue 12), and most runs never call them.
 
 from eurocheck.bridges import fe_beam
 from eurocheck.bridges.continuous import Section, mesh
@@ -83,6 +84,7 @@ def support_rotation_influence(mesh: fe_beam.BeamMesh, a: np.ndarray) -> np.ndar
     solve per rotation. The deflection under nodal moments is cubic between nodes, so the Hermite
     elements give it exactly.
     """
+    import scipy.linalg
     a = np.atleast_1d(np.asarray(a, dtype=float))
     K, _, free = fe_beam.assemble(mesh)
     dofs = mesh.element_dofs()

@@ -24,8 +24,8 @@ import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse
-import scipy.sparse.linalg
+# scipy.sparse is imported in the function that uses it: at the top it would cost every command line
+# 0.2-0.4 s of start-up (issue 12), and most runs never call it.
 
 
 @dataclass(frozen=True)
@@ -389,6 +389,9 @@ def static_deflection(track: TrackMesh, wheel_x: np.ndarray, wheel_loads: np.nda
         else:
             spring(n + j, None, track.k2[j])
             add(2 * n + j, 2 * n + j, 1.0)  # unused or grounded third level
+    import scipy.sparse
+    import scipy.sparse.linalg
+
     K = scipy.sparse.csr_matrix((vals, (rows, cols)), shape=(5 * n, 5 * n))
     f = np.zeros(5 * n)
     for x, Q in zip(wheel_x, wheel_loads):

@@ -25,7 +25,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sparse
+# scipy.sparse is imported in the functions that use it: at the top it would cost every command line
+# 0.2-0.4 s of start-up (issue 12), and most runs never call them.
 
 G = 9.81  # [m/s2]
 #: Wheel radius of a vehicle whose wheelsets give no centre height: the TTBI contact's [assumed].
@@ -219,6 +220,7 @@ def curve_force(matrices: "VehicleMatrices", bodies, suspensions) -> np.ndarray:
 
 def assemble(bodies, suspensions) -> VehicleMatrices:
     """The linear 3D vehicle of these bodies and suspensions (see VehicleMatrices)."""
+    import scipy.sparse as sparse
     dofs = dof_map(bodies)
     B, k, c, labels = spring_elements(bodies, suspensions, dofs)
     rows = sparse.csr_matrix(B)  # a spring touches at most a dozen DOFs
@@ -285,6 +287,7 @@ def crossing_inputs(vehicle) -> dict:
     each wheelset's centre height (NOMINAL_WHEEL_RADIUS where none is given); carbody channels
     vertical and (where it sways) lateral; each body's sway and bounce DOF and the suspensions'
     force per unit curvature (`curve_force`), for a curved track."""
+    import scipy.sparse as sparse
     m = assemble(vehicle.bodies, vehicle.suspensions)
     lateral = carbody_channels(vehicle.bodies, m.dofs, vehicle.pivots, "y") if m.dofs.lateral.size else ()
     r0 = np.array([vehicle.bodies[w].cg_height or NOMINAL_WHEEL_RADIUS for w in vehicle.wheels])
