@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 from study_inputs import write_study
 
-from eurocheck.study import report, spec
+from eurocheck.study import dimensions, maps, report, spec
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -126,16 +126,16 @@ def test_zipped_axes_that_follow_another_do_not_name_cases(tmp_path):
     (tmp_path / "study.toml").write_text(zipped, encoding="utf-8")
     study = spec.read_study(tmp_path / "study.toml")
     rows = pd.DataFrame([{"case": c, "bridge.span": s, "bridge.mass_per_length": m, "bridge.damping": d} for c, (s, m, d) in enumerate([("10 m", "15 t/m", "1 %"), ("10 m", "15 t/m", "2 %"), ("20 m", "25 t/m", "1 %"), ("20 m", "25 t/m", "2 %")])])
-    dims = report.dimensions(study, rows, [0, 1, 2, 3])
-    assert [d.key for d in report.independent(dims)] == ["bridge.span", "bridge.damping"]  # the mass follows the span
-    maps = report.pass_fail_maps(dims, {0: "PASS", 1: "FAIL", 2: "PASS", 3: "PASS"}, {})
-    assert (maps[0]["x"], maps[0]["y"]) == ("bridge.span", "bridge.damping")  # span x mass is no grid
+    dims = dimensions.dimensions(study, rows, [0, 1, 2, 3])
+    assert [d.key for d in dimensions.independent(dims)] == ["bridge.span", "bridge.damping"]  # the mass follows the span
+    found = maps.pass_fail_maps(dims, {0: "PASS", 1: "FAIL", 2: "PASS", 3: "PASS"}, {})
+    assert (found[0]["x"], found[0]["y"]) == ("bridge.span", "bridge.damping")  # span x mass is no grid
 
 
 def test_split_number_reads_values_with_units():
-    assert report.split_number("15 m") == (15.0, "m") and report.split_number(20) == (20.0, "")
-    assert report.split_number("1.5 %") == (1.5, "%") and report.split_number("ballasted") is None
-    assert report.split_number(True) is None and report.split_number('["EN1990-A2"]') is None
+    assert dimensions.split_number("15 m") == (15.0, "m") and dimensions.split_number(20) == (20.0, "")
+    assert dimensions.split_number("1.5 %") == (1.5, "%") and dimensions.split_number("ballasted") is None
+    assert dimensions.split_number(True) is None and dimensions.split_number('["EN1990-A2"]') is None
 
 
 def test_the_study_pdf_renders(tmp_path):

@@ -12,9 +12,6 @@ same way. The figures are StudyFigure / Figure descriptors drawn where the PDF i
 from __future__ import annotations
 
 import json
-import math
-import re
-from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -24,6 +21,8 @@ from eurocheck.report.context import report_date
 from eurocheck.report.figures import Figure
 from eurocheck.study import summary
 from eurocheck.study.charts import StudyFigure
+from eurocheck.study.dimensions import Dimension, base_labels, base_spans, case_name, dimensions, group_dimension, independent, numeric_dimension, value_text
+from eurocheck.study.maps import STATUS_CLASS, pass_fail_maps
 from eurocheck.study.spec import Study
 
 #: The main response first; each present column gets its envelopes (label, check ids containing).
@@ -42,26 +41,6 @@ FALLBACK_Y = ("deck_displacement_max", "Max. deck displacement [mm]", 1e3)
 MIN_FIT_POINTS = 3
 #: Most cases listed one by one (the tables hold them all).
 MAX_CASES_LISTED = 120
-#: Most envelope figures against speed (one per base group).
-MAX_SPEED_FIGURES = 6
-
-_NUMBER_WITH_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
-_STATUS_CLASS = {"PASS": "pass", "FAIL": "fail", "NOT VERIFIED": "not-evaluated", "NOT EVALUATED": "not-evaluated"}
-
-
-@dataclass(frozen=True)
-class Dimension:
-    """One way the cases differ: the base file, or an axis (rules.sets apart).
-
-    `text` and `number` are per case; `number` is None for every case of a non-numeric axis.
-    """
-
-    key: str
-    label: str
-    unit: str
-    text: dict  # case -> value as written
-    number: dict  # case -> float or None
-    order: list  # the distinct texts in the study's order
 
 
 def study_report_context(study: Study, rows: pd.DataFrame, checks: pd.DataFrame, map_axes: tuple[str, str] | None = None) -> dict:
@@ -74,7 +53,7 @@ def study_report_context(study: Study, rows: pd.DataFrame, checks: pd.DataFrame,
     verdicts = summary.case_verdicts(checks)
     by_set = verdicts_by_rule_set(checks)
     rule_sets = sorted(by_set)
-    numeric = _numeric_dimension(dims)
+    numeric = numeric_dimension(dims)
     return {
         "title": f"Study: {study.name}",
         "name": study.name,
@@ -143,121 +122,6 @@ def study_pdf(study: Study, rows: pd.DataFrame, checks: pd.DataFrame, coupled: t
     return render.pdf_bytes(render.render_html(report_context(study, rows, checks, coupled), "study.html.j2"))
 
 
-# ---------------------------------------------------------------- dimensions of the population
-
-
-def split_number(value) -> tuple[float, str] | None:
-    """(number, unit) of 20, 2.5, "15 m" or "1.5 %"; None for text, lists, true/false."""
-    if isinstance(value, bool):
-        return None
-    if isinstance(value, (int, float, np.integer, np.floating)):
-        return (float(value), "") if math.isfinite(float(value)) else None
-    match = _NUMBER_WITH_UNIT.match(str(value)) if isinstance(value, str) else None
-    if match is None or match.group(2).startswith(("[", "{")):
-        return None
-    return float(match.group(1)), match.group(2)
-
-
-def case_bases(study: Study, cases: list[int]) -> dict[int, int]:
-    """Each case's base (its index in study.bases): the cases are numbered in the order of the
-    study's points (eurocheck.study.axes.points), base by base."""
-    from eurocheck.study.axes import points
-
-    found = points(study)
-    return {c: found[c].base for c in cases if c < len(found)}
-
-
-def base_labels(study: Study) -> list[str]:
-    """A name per base: the file name, or its folder and name when two bases share a name."""
-    names = [p.name for p in study.bases]
-    if len(set(names)) == len(names):
-        return names
-    folders = [p.parent.name for p in study.bases]
-    return folders if len(set(folders)) == len(folders) else [f"{i}: {p.parent.name}/{p.name}" for i, p in enumerate(study.bases)]
-
-
-def base_spans(study: Study) -> list[str | None]:
-    """bridge.span as written in each base file (None where it has none, e.g. a continuous bridge)."""
-    from eurocheck.config.loader import read_table
-
-    spans = []
-    for path in study.bases:
-        span = read_table(path).get("bridge", {}).get("span")
-        spans.append(str(span) if span is not None else None)
-    return spans
-
-
-def dimensions(study: Study, rows: pd.DataFrame, cases: list[int]) -> list[Dimension]:
-    """The base (when there are several) and every axis but rules.sets with more than one value."""
-    per_case = rows.drop_duplicates("case").set_index("case")
-    dims = []
-    if len(study.bases) > 1:
-        base_of = case_bases(study, cases)
-        labels, spans = base_labels(study), base_spans(study)
-        use_span = all(s is not None for s in spans) and len(set(spans)) == len(spans) and not any(a.key == "bridge.span" for a in study.axes)
-        texts = {c: (spans[base_of[c]] if use_span else labels[base_of[c]]) for c in cases}
-        parsed = {c: split_number(t) if use_span else None for c, t in texts.items()}
-        order = [spans[i] if use_span else labels[i] for i in range(len(study.bases))]
-        dims.append(_dimension("bridge.span (base)" if use_span else "base", "span (from the base file)" if use_span else "base file", texts, parsed, order))
-    for axis in study.axes:
-        if axis.key == summary.RULE_SETS_AXIS or axis.key not in per_case.columns:
-            continue
-        texts = {c: _text(per_case.at[c, axis.key]) for c in cases}
-        order = list(dict.fromkeys(texts[c] for c in cases))
-        if len(order) < 2:
-            continue
-        parsed = {c: split_number(per_case.at[c, axis.key]) for c in cases}
-        dims.append(_dimension(axis.key, axis.key, texts, parsed, order))
-    return dims
-
-
-def _dimension(key: str, label: str, texts: dict, parsed: dict, order: list) -> Dimension:
-    units = {p[1] for p in parsed.values() if p is not None}
-    numeric = all(p is not None for p in parsed.values()) and len(units) == 1
-    number = {c: (p[0] if numeric else None) for c, p in parsed.items()}
-    unit = units.pop() if numeric else ""
-    if numeric:
-        first = {t: number[c] for c, t in texts.items()}
-        order = sorted(dict.fromkeys(order), key=lambda t: first.get(t, math.inf))
-    return Dimension(key, label, unit, texts, number, [t for t in order if t in set(texts.values())])
-
-
-def _numeric_dimension(dims: list[Dimension]) -> Dimension | None:
-    """The axis for the envelopes against an axis: a span if one varies, else the first numeric one."""
-    numeric = [d for d in dims if all(v is not None for v in d.number.values())]
-    spans = [d for d in numeric if "span" in d.key]
-    return (spans or numeric or [None])[0]
-
-
-def independent(dims: list[Dimension]) -> list[Dimension]:
-    """The dimensions not fixed by an earlier one (zipped axes that change with the span, say):
-    the ones that name a case."""
-    kept: list[Dimension] = []
-    for dim in dims:
-        if not any(len({(k.text[c], dim.text[c]) for c in dim.text}) == len(k.order) for k in kept):
-            kept.append(dim)
-    return kept
-
-
-def _group_dimension(dims: list[Dimension]) -> Dimension | None:
-    """The dimension whose values get a figure each (D5.1 Figure 13: one per bridge): the bases,
-    else the first that names cases with at most MAX_SPEED_FIGURES values."""
-    named = independent(dims)
-    bases = [d for d in named if d.key in ("base", "bridge.span (base)")]
-    fitting = [d for d in bases + named if len(d.order) <= MAX_SPEED_FIGURES]
-    return fitting[0] if fitting else None
-
-
-def _name(dim: Dimension, case: int) -> str:
-    return f"{dim.label.split(' (')[0]} = {dim.text[case]}"
-
-
-def _text(value) -> str:
-    if isinstance(value, (float, np.floating)) and float(value).is_integer():
-        return str(int(value))
-    return value if isinstance(value, str) else json.dumps(value.item() if hasattr(value, "item") else value)
-
-
 # ---------------------------------------------------------------- verdicts
 
 
@@ -302,7 +166,7 @@ def _axes(study: Study, rows: pd.DataFrame) -> list[dict]:
     per_case = rows.drop_duplicates("case")
     found = []
     for axis in study.axes:
-        values = list(dict.fromkeys(_text(v) for v in per_case[axis.key])) if axis.key in per_case.columns else []
+        values = list(dict.fromkeys(value_text(v) for v in per_case[axis.key])) if axis.key in per_case.columns else []
         found.append({"key": axis.key, "given": ", ".join(values), "count": len(values)})
     return found
 
@@ -349,7 +213,7 @@ def speed_envelopes(rows: pd.DataFrame, checks: pd.DataFrame, dims: list[Dimensi
     """Per response present, the envelope against speed over the cases: one figure per value of
     the group dimension (the bases, or the first axis with few values: D5.1 Figure 13, one per
     bridge), one curve per train, or per train and the other axes when they give few curves."""
-    group = _group_dimension(dims)
+    group = group_dimension(dims)
     groups = [(f"{group.label.split(' (')[0]} {value}", [c for c, t in group.text.items() if t == value]) for value in group.order] if group else [("all cases", None)]
     others = [d for d in independent(dims) if d is not group]
     figures = []
@@ -424,64 +288,6 @@ def axis_envelopes(rows: pd.DataFrame, checks: pd.DataFrame, dim: Dimension) -> 
     return figures
 
 
-# ---------------------------------------------------------------- pass/fail maps
-
-
-def pass_fail_maps(dims: list[Dimension], verdicts: dict[int, str], by_set: dict[str, dict[int, str]], map_axes: tuple[str, str] | None = None) -> list[dict]:
-    """Maps of the verdicts over two dimensions: over all the rule sets, and per rule set when
-    there are several. A cell aggregates the cases with those two values (over the other axes)."""
-    if map_axes is not None:
-        named = {d.key: d for d in dims}
-        unknown = [k for k in map_axes if k not in named]
-        if unknown:
-            raise ValueError(f"map axes {unknown} are not dimensions of the study (those are {sorted(named)})")
-        x_dim, y_dim = named[map_axes[0]], named[map_axes[1]]
-    elif len(dims) >= 2:
-        x_dim, y_dim = _grid_pair(dims)
-    elif len(dims) == 1:
-        x_dim, y_dim = dims[0], None
-    else:
-        return []
-    views = [("all rule sets", verdicts)] + ([(name, v) for name, v in sorted(by_set.items())] if len(by_set) > 1 else [])
-    return [map_table(title, x_dim, y_dim, judged) for title, judged in views]
-
-
-def _grid_pair(dims: list[Dimension]) -> tuple[Dimension, Dimension | None]:
-    """The first two dimensions that form a grid: their value pairs are more than the values of
-    either (zipped axes, which change together, do not); the first alone when none do."""
-    for i, first in enumerate(dims):
-        for second in dims[i + 1 :]:
-            pairs = {(first.text[c], second.text[c]) for c in first.text}
-            if len(pairs) > max(len(first.order), len(second.order)):
-                return first, second
-    return dims[0], None
-
-
-def map_table(title: str, x_dim: Dimension, y_dim: Dimension | None, verdicts: dict[int, str]) -> dict:
-    """One map: columns the values of x_dim, rows those of y_dim (one row when None)."""
-    y_values = y_dim.order if y_dim is not None else [""]
-    table = []
-    for y in y_values:
-        cells = []
-        for x in x_dim.order:
-            members = [c for c, v in verdicts.items() if x_dim.text.get(c) == x and (y_dim is None or y_dim.text.get(c) == y)]
-            cells.append(map_cell([verdicts[c] for c in members]))
-        table.append({"label": y, "cells": cells})
-    return {"title": title, "x": x_dim.label, "y": y_dim.label if y_dim is not None else "", "columns": list(x_dim.order), "rows": table, "corner_width": 26 if y_dim is not None else 18}
-
-
-def map_cell(found: list[str]) -> dict:
-    """A map cell: the verdict when all its cases agree, else how many cases have each verdict."""
-    if not found:
-        return {"text": "—", "class": "absent", "cases": 0}
-    kinds = set(found)
-    if len(kinds) == 1:
-        verdict = found[0]
-        return {"text": verdict if len(found) == 1 else f"{verdict} ({len(found)})", "class": _STATUS_CLASS[verdict], "cases": len(found)}
-    counts = [f"{found.count(v)} {v}" for v in ("PASS", "FAIL", "NOT VERIFIED") if v in kinds]
-    return {"text": ", ".join(counts), "class": "mixed", "cases": len(found)}
-
-
 # ---------------------------------------------------------------- criteria against each other
 
 
@@ -505,7 +311,7 @@ def criteria(rows: pd.DataFrame, checks: pd.DataFrame, dims: list[Dimension]) ->
     pairs = [(c, RESPONSES[c][0], 1.0, RESPONSES[c][1]) for c in CRITERIA_Y if c in rows.columns and rows[c].notna().any()]
     if not pairs and FALLBACK_Y[0] in rows.columns:
         pairs = [(FALLBACK_Y[0], FALLBACK_Y[1], FALLBACK_Y[2], None)]
-    base = _group_dimension(dims)
+    base = group_dimension(dims)
     found = []
     for column, ylabel, scale, id_part in pairs:
         # cases that differ only in rules.sets repeat one analysis: its rows count once
@@ -544,7 +350,7 @@ def disagreement_rows(study: Study, rows: pd.DataFrame, verdicts: dict[int, str]
     several rule sets at once whose verdict differs between them. None with a single rule set."""
     grouped = summary.disagreements(study, rows, verdicts) or []
     found = [
-        {"where": ", ".join(f"{k} = {_text(v)}" for k, v in d["where"].items()), "cases": ", ".join(str(c) for c in d["cases"]), "verdicts": "; ".join(f"{_sets(k)}: {v}" for k, v in d["verdicts"].items())}
+        {"where": ", ".join(f"{k} = {value_text(v)}" for k, v in d["where"].items()), "cases": ", ".join(str(c) for c in d["cases"]), "verdicts": "; ".join(f"{_sets(k)}: {v}" for k, v in d["verdicts"].items())}
         for d in grouped
     ]
     if len(by_set) < 2:
@@ -553,7 +359,7 @@ def disagreement_rows(study: Study, rows: pd.DataFrame, verdicts: dict[int, str]
     for case in sorted(verdicts):
         seen = {name: judged[case] for name, judged in sorted(by_set.items()) if case in judged}
         if len(set(seen.values())) > 1:
-            where = "; ".join(_name(d, case) for d in named) or "—"
+            where = "; ".join(case_name(d, case) for d in named) or "—"
             found.append({"where": where, "cases": str(case), "verdicts": "; ".join(f"{k}: {v}" for k, v in seen.items())})
     return found
 
@@ -578,8 +384,8 @@ def case_rows(rows: pd.DataFrame, dims: list[Dimension], verdicts: dict[int, str
     found = []
     for case, frame in rows.groupby("case", sort=True):
         case = int(case)
-        values = "; ".join([_name(d, case) for d in named] + ([f"rules.sets = {_sets(_text(frame[summary.RULE_SETS_AXIS].iloc[0]))}"] if by_rule_sets else []))
-        entry = {"case": case, "given": values or "—", "verdict": verdicts.get(case, "—"), "verdict_class": _STATUS_CLASS.get(verdicts.get(case, ""), "")}
+        values = "; ".join([case_name(d, case) for d in named] + ([f"rules.sets = {_sets(value_text(frame[summary.RULE_SETS_AXIS].iloc[0]))}"] if by_rule_sets else []))
+        entry = {"case": case, "given": values or "—", "verdict": verdicts.get(case, "—"), "verdict_class": STATUS_CLASS.get(verdicts.get(case, ""), "")}
         valid = frame[frame[main].notna()] if main in frame.columns else frame.iloc[0:0]
         if len(valid):
             top = valid.loc[valid[main].idxmax()]
