@@ -18,7 +18,7 @@ from pathlib import Path
 
 from eurocheck.bridges.build import build_bridge
 from eurocheck.config.loader import load
-from eurocheck.ttbi.crossing3d import TTBI3DError
+from eurocheck.ttbi.errors3d import TTBI3DError
 from eurocheck.ttbi.irregularity import PROFILE_CLASSES
 from eurocheck.ttbi.model3d import WheelRailSpec, irregularity_grid, setup_3d
 from eurocheck.ttbi.outcome3d import crossing_maxima_3d

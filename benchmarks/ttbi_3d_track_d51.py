@@ -28,7 +28,8 @@ if "--cold" in sys.argv:  # before numba is imported: every kernel compiles
 from eurocheck.bridges.build import build_bridge  # noqa: E402
 from eurocheck.config.loader import load  # noqa: E402
 from eurocheck.kernels import announced_compilation  # noqa: E402
-from eurocheck.ttbi.crossing3d import TTBI3DError, crossing3d  # noqa: E402
+from eurocheck.ttbi.crossing3d import crossing3d  # noqa: E402
+from eurocheck.ttbi.errors3d import TTBI3DError  # noqa: E402
 from eurocheck.ttbi.irregularity import PROFILE_CLASSES  # noqa: E402
 from eurocheck.ttbi.model3d import WheelRailSpec, irregularity_grid, setup_3d  # noqa: E402
 from eurocheck.ttbi.rail_irregularity import rail_profiles  # noqa: E402

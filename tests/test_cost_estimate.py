@@ -100,7 +100,8 @@ def test_the_3d_track_step_follows_the_integrator_s(write_toml):
     crossings on the track, 10 times that of fast ones)."""
     from eurocheck.bridges.build import build_bridge
     from eurocheck.ttbi import track3d
-    from eurocheck.ttbi.crossing3d import static_state_3d, static_wheel_loads, time_step_3d
+    from eurocheck.ttbi.crossing3d import time_step_3d
+    from eurocheck.ttbi.states3d import static_state_3d, static_wheel_loads
     from eurocheck.ttbi.model3d import setup_3d
     from eurocheck.ttbi.outputs import track_model
     from eurocheck.ttbi.simulate import crossing_time_step
@@ -126,7 +127,8 @@ def test_the_3d_rigid_rail_step_follows_the_integrator_s_at_low_speed(write_toml
     35 % (the wheelsets' creep damping f/V shortens it below about 40 km/h: 47 us at 10 km/h against
     126 us above)."""
     from eurocheck.bridges.build import build_bridge
-    from eurocheck.ttbi.crossing3d import static_state_3d, static_wheel_loads, time_step_3d
+    from eurocheck.ttbi.crossing3d import time_step_3d
+    from eurocheck.ttbi.states3d import static_state_3d, static_wheel_loads
     from eurocheck.ttbi.model3d import setup_3d
     from eurocheck.ttbi.simulate import crossing_time_step
 

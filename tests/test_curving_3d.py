@@ -1,5 +1,5 @@
 """Steady curving in the 3D model (issue 10, validation): a constant curve with cant over the whole
-model, in the track-following frame (eurocheck.ttbi.crossing3d.Curve, curve_loads,
+model, in the track-following frame (eurocheck.ttbi.crossing3d.Curve, states3d.curve_loads,
 steady_curving_state; the kernel's curve creepages), and its inputs [ttbi] curve_radius,
 curve_direction, cant.
 
@@ -31,18 +31,9 @@ import scipy.sparse
 from conftest import MINIMAL
 from eurocheck.config.loader import load
 from eurocheck.errors import InputError
-from eurocheck.ttbi.crossing3d import (
-    Bridge3D,
-    Curve,
-    RailIrregularities,
-    TTBI3DError,
-    Vehicle3D,
-    conical_contact,
-    crossing3d,
-    curve_loads,
-    static_state_3d,
-    steady_curving_state,
-)
+from eurocheck.ttbi.crossing3d import Bridge3D, Curve, RailIrregularities, Vehicle3D, conical_contact, crossing3d
+from eurocheck.ttbi.errors3d import TTBI3DError
+from eurocheck.ttbi.states3d import curve_loads, static_state_3d, steady_curving_state
 from eurocheck.ttbi.model3d import WheelRailSpec, contact_tables, curve_of, kernel_contact_tables, vehicle_3d
 from eurocheck.ttbi.simulate import WHEEL_RADIUS, hertz_constant
 from eurocheck.ttbi.vehicles import (
@@ -289,14 +280,15 @@ def test_curve_is_recorded_and_reaches_the_setup(write_toml):
 
 
 def test_the_wheelset_newton_reports_a_residual_it_cannot_lower():
-    """crossing3d.wheelset_newton, the solver of the steady states (on rigid rails and on the
+    """states3d.wheelset_newton, the solver of the steady states (on rigid rails and on the
     two-rail track): a smooth problem converges to its solution; one whose wheelset force jumps
     (no root: sign(y) times 10 N against a 1 N/m spring and a 1 N load) raises instead of
     returning a point whose residual is not small: a converged state needs both a vanishing step
-    and a residual below crossing3d.NEWTON_RESIDUAL x |loads|)."""
+    and a residual below states3d.NEWTON_RESIDUAL x |loads|)."""
     from types import SimpleNamespace
 
-    from eurocheck.ttbi.crossing3d import TTBI3DError, wheelset_newton
+    from eurocheck.ttbi.errors3d import TTBI3DError
+    from eurocheck.ttbi.states3d import wheelset_newton
 
     vehicle = SimpleNamespace(stiffness=scipy.sparse.identity(2, format="csr"), wheelset_dofs=np.array([[0, 1, -1, -1]]))
     loads = np.array([1.0, 2.0])

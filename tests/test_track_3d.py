@@ -11,7 +11,8 @@ import pytest
 
 from eurocheck.bridges.build import build_bridge
 from eurocheck.config.loader import load
-from eurocheck.ttbi.crossing3d import TTBI3DError, Curve, crossing3d, flat_contact
+from eurocheck.ttbi.crossing3d import Curve, crossing3d, flat_contact
+from eurocheck.ttbi.errors3d import TTBI3DError
 from eurocheck.ttbi.model3d import Model3DError, WheelRailSpec, setup_3d
 from eurocheck.ttbi.outcome3d import crossing_maxima_3d
 from eurocheck.ttbi.simulate import crossing, hertz_constant

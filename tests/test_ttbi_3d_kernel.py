@@ -10,19 +10,9 @@ import scipy.sparse
 
 from eurocheck.bridges.continuous import Section, continuous_bridge
 from eurocheck.bridges.modal import spline_pieces
-from eurocheck.ttbi.crossing3d import (
-    Bridge3D,
-    RailIrregularities,
-    TTBI3DError,
-    Vehicle3D,
-    conical_contact,
-    crossing3d,
-    flat_contact,
-    from_vertical,
-    time_step_3d,
-    static_state_3d,
-    static_wheel_loads,
-)
+from eurocheck.ttbi.crossing3d import Bridge3D, RailIrregularities, Vehicle3D, conical_contact, crossing3d, flat_contact, from_vertical, time_step_3d
+from eurocheck.ttbi.errors3d import TTBI3DError
+from eurocheck.ttbi.states3d import static_state_3d, static_wheel_loads
 from eurocheck.ttbi.simulate import WHEEL_RADIUS, crossing, hertz_constant
 from eurocheck.ttbi.vehicles import G, sprung_mass_train
 

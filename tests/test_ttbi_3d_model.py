@@ -20,7 +20,7 @@ from eurocheck.ttbi.model3d import (
     vertical_tread_constants,
     with_irregularities,
 )
-from eurocheck.ttbi.crossing3d import static_wheel_loads
+from eurocheck.ttbi.states3d import static_wheel_loads
 from eurocheck.ttbi.outcome3d import crossing_maxima_3d
 from eurocheck.ttbi.rail_irregularity import rail_profiles
 from eurocheck.ttbi.simulate import crossing, hertz_constant

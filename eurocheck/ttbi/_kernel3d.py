@@ -25,7 +25,7 @@ linearly extrapolated beyond them; a NaN approach = the point is absent there):
   Stichel (2017), Rail Vehicle Dynamics, ch. 7 (steady curving) [verify chapter numbers]. The
   lateral creepage has no curve term: psi is the yaw from the local tangent. The frame's
   pseudo-forces (centrifugal force, gravity on the canted track) are constant: they enter with
-  gravity (crossing3d.curve_loads).
+  gravity (states3d.curve_loads).
   y_rail' is the rail's material velocity, the deck's lateral vibration sum phi_lat q' alone: the
   convective V dy_rail/dx of an irregularity or of the deflected deck is not a slip (a rail laid at
   a small angle alpha is rolled along with psi = alpha, y' = V alpha and xi_y = 0: all in the

@@ -20,41 +20,28 @@ of 4. At low speeds the creep damping sets the step (f22 / V grows as V falls).
 
 Curve (`Curve`, optional): a constant radius with cant over the whole model, computed in the
 track-following frame of each body (its DOFs measured from its own place on the canted curve):
-constant generalised forces replace gravity (`curve_loads`: weight and centrifugal force on the
+constant generalised forces replace gravity (`states3d.curve_loads`: weight and centrifugal force on the
 track plane, the suspensions' pre-strain of the curved frames) and the kernel adds the curve's
-kinematic creepages; the run starts from the steady curving state (`steady_curving_state`).
+kinematic creepages; the run starts from the steady curving state (`states3d.steady_curving_state`).
 Equations and their sources: docs/vehicles-3d.md, "Steady curving".
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse
-import scipy.sparse.linalg
 
 from eurocheck.interrupts import deferred_interrupts
 from eurocheck.ttbi import _kernel, _kernel3d
-from eurocheck.ttbi.simulate import TTBIError
+from eurocheck.ttbi.errors3d import CrossingNotCompleted, TTBI3DError
+from eurocheck.ttbi.states3d import curve_loads, curving_start, static_state_3d, static_wheel_loads
 
 STEP_FRACTION = 1.0 / 40.0
 DAMPING_FRACTION = 0.25
 MAX_STEP = 5e-4  # [s]
-NEWTON_TOLERANCE = 1e-13  # [m]
-
-
-class TTBI3DError(TTBIError):
-    """The 3D crossing could not be computed (bad input, no static equilibrium, divergence)."""
-
-
-class CrossingNotCompleted(TTBI3DError):
-    """The integration left the model's range: a wheelset beyond its contact table (a derailment in
-    the model) or a result that is not a finite number. The sweep records the crossing as not
-    completed instead of stopping."""
 
 
 @dataclass(frozen=True)
@@ -255,204 +242,6 @@ def conical_contact(conicity: float, r0: float, c_h: float, k11: float, k22: flo
     return ContactTables(float(y[0]), float(y[1] - y[0]), e, gamma, radius, full(c_h), full(k11), full(k22), full(k23), full(k33), float(mu))
 
 
-def _wheelset_forces(contact: ContactTables, j: int, vehicle: Vehicle3D, z: float, phi: float) -> np.ndarray:
-    """Contact force on the wheelset's (z, roll) and the two wheel loads at rest on level rails (no creep)."""
-    zero = np.zeros_like(contact.k11)
-    out, work = np.zeros(4), np.zeros(6)
-    for i, s in ((0, -vehicle.b0[j]), (1, vehicle.b0[j])):
-        _kernel3d._wheel_contact(i, s, vehicle.r0[j], 1.0, z, 0.0, phi, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-                                 contact.e, contact.gamma, contact.radius, contact.y0, contact.dy, contact.c_h, contact.c_h ** (2 / 3), zero, zero, zero, zero, 0.0, 0.0, work)  # fmt: skip
-        out[0] += work[1]
-        out[1] += work[2]
-        out[2 + i] = -work[1]
-    return out
-
-
-def _first_guess(contact: ContactTables, load: float) -> float:
-    """The bounce that gives each of two tread contacts half the load [m] (Newton's start)."""
-    return float((max(load, 1.0) / (2.0 * np.max(contact.c_h[:, 0]))) ** (2.0 / 3.0))
-
-
-def _seat_wheelset(contact, j, vehicle, load, moment, z, phi):
-    """Newton on (z, roll) of wheelset j (roll only where it is a DOF) so that the contact carries
-    the suspension's and gravity's `load` [N] and roll `moment` [N m]."""
-    has_roll = vehicle.wheelset_dofs[j, 2] >= 0
-    for _ in range(100):
-        f = _wheelset_forces(contact, j, vehicle, z, phi)
-        residual = np.array([load + f[0], moment + f[1]])[: 2 if has_roll else 1]
-        h = 1e-9
-        columns = [(_wheelset_forces(contact, j, vehicle, z + h, phi)[:2] - f[:2]) / h]
-        if has_roll:
-            columns.append((_wheelset_forces(contact, j, vehicle, z, phi + h)[:2] - f[:2]) / h)
-        J = np.array(columns).T[: residual.size]
-        step = np.linalg.solve(J, -residual)
-        z += step[0]
-        phi += step[1] if has_roll else 0.0
-        if np.max(np.abs(step)) < NEWTON_TOLERANCE:
-            return z, phi
-    raise TTBI3DError(f"wheelset {j}: no static contact equilibrium found (check the loads and the Hertz constants)")
-
-
-def static_state_3d(vehicle: Vehicle3D, contact: ContactTables) -> np.ndarray:
-    """The vehicle at rest on level, straight rails: wheelsets centred (y = yaw = 0), their bounce
-    and roll seated on the contact, every other DOF in equilibrium with the suspensions [m, rad].
-    A lateral force at rest (an asymmetric vehicle) is not balanced: the run starts from it."""
-    K = vehicle.stiffness.tocsr()
-    seated = vehicle.wheelset_dofs[:, 1:3]
-    held = np.unique(vehicle.wheelset_dofs[vehicle.wheelset_dofs >= 0])
-    free = np.setdiff1d(np.arange(vehicle.mass.size), held)
-    solve = scipy.sparse.linalg.factorized(K[free][:, free].tocsc()) if free.size else None
-    u = np.zeros(vehicle.mass.size)
-    z = np.zeros(seated.shape[0])
-    phi = np.zeros(seated.shape[0])
-    for _ in range(50):
-        if solve is not None:
-            u[free] = solve(vehicle.gravity[free] - K[free][:, held] @ u[held])
-        reaction = vehicle.gravity - K @ u
-        previous = u[held].copy()
-        for j, (dz, droll) in enumerate(seated):
-            moment = reaction[droll] if droll >= 0 else 0.0
-            z[j], phi[j] = _seat_wheelset(contact, j, vehicle, reaction[dz], moment, z[j] if z[j] else _first_guess(contact, reaction[dz]), phi[j])
-            u[dz] = z[j]
-            if droll >= 0:
-                u[droll] = phi[j]
-        if np.max(np.abs(u[held] - previous)) < NEWTON_TOLERANCE:
-            return u
-    raise TTBI3DError("no static equilibrium of the vehicle found")
-
-
-def _steady_contact(vehicle: Vehicle3D, contact: ContactTables, j: int, q: np.ndarray, curvature: float) -> np.ndarray:
-    """Contact force on wheelset j's (y, z, roll, yaw) at rest in the track-following frame (every
-    velocity zero, rails undisplaced), its DOF values q = (y, z, roll, yaw): the creepages are
-    then those of the geometry alone (kernel docstring), whatever the speed."""
-    out, work = np.zeros(4), np.zeros(6)
-    c = contact
-    for i, s in ((0, -vehicle.b0[j]), (1, vehicle.b0[j])):
-        _kernel3d._wheel_contact(i, s, vehicle.r0[j], 1.0, q[1], q[0], q[2], 0.0, 0.0, q[3], 0.0, 0.0, 0.0, 0.0,
-                                 c.e, c.gamma, c.radius, c.y0, c.dy, c.c_h, c.c_h ** (2 / 3), c.k11, c.k22, c.k23, c.k33, c.mu, curvature, work)  # fmt: skip
-        out += (work[0], work[1], work[2], work[3])
-    return out
-
-
-def steady_curving_state(vehicle: Vehicle3D, contact: ContactTables, loads: np.ndarray, curvature: float, u: np.ndarray,
-                         iterations: int = 30, tolerance: float = 1e-12) -> np.ndarray:  # fmt: skip
-    """The vehicle at rest in the curve's track-following frame [m, rad]: loads - K u + contact(u)
-    = 0 on every DOF, with the contact's creep forces at zero velocities (steady curving: every
-    body moves with its frame), by `wheelset_newton` from u (the static state under `loads`,
-    wheelsets centred). tolerance: on the largest step [m, rad]."""
-    return wheelset_newton(
-        vehicle, loads, u, lambda j, q: _steady_contact(vehicle, contact, j, q, curvature), iterations, tolerance,
-        f"no steady curving state found (curve radius {1 / curvature:.5g} m): check the curve, the cant and the contact tables' range" if curvature else "no steady state found",
-    )
-
-
-#: A Newton solution's residual must be below this fraction of the loads' norm (besides its last step
-#: being below the tolerance): a step that merely stopped moving is not a solution.
-NEWTON_RESIDUAL = 1e-8
-
-
-def wheelset_newton(vehicle: Vehicle3D, loads: np.ndarray, u: np.ndarray, wheelset_force, iterations: int, tolerance: float, failure: str) -> np.ndarray:
-    """Newton on every DOF of loads - K u + sum_j F_j(q_j) = 0, F_j = wheelset_force(j, q_j) the
-    contact force on wheelset j's (y, z, roll, yaw) q_j: the Jacobian -K plus each wheelset's 4 x 4
-    derivatives by central differences, the step halved (up to 12 times) while the residual grows.
-    Converged when the last step is below `tolerance` [m, rad] and the residual below
-    NEWTON_RESIDUAL x |loads|; a step that no halving makes lower the residual, a singular
-    Jacobian (a wheel off its rail) or `iterations` without convergence raise TTBI3DError(failure)."""
-    K = vehicle.stiffness.tocsr()
-    dofs = vehicle.wheelset_dofs
-    present = [np.flatnonzero(row >= 0) for row in dofs]
-    u = np.array(u, dtype=float)
-    small = NEWTON_RESIDUAL * max(float(np.linalg.norm(loads)), 1.0)
-
-    def values(x, j):
-        return np.where(dofs[j] >= 0, x[np.maximum(dofs[j], 0)], 0.0)
-
-    def residual(x):
-        r = loads - K @ x
-        for j, row in enumerate(dofs):
-            r[row[present[j]]] += wheelset_force(j, values(x, j))[present[j]]
-        return r
-
-    r = residual(u)
-    for _ in range(iterations):
-        rows, cols, entries = [], [], []
-        for j, row in enumerate(dofs):
-            q = values(u, j)
-            for a in present[j]:
-                dq = np.zeros(4)
-                dq[a] = 1e-8
-                column = (wheelset_force(j, q + dq) - wheelset_force(j, q - dq)) / 2e-8
-                for b in present[j]:
-                    rows.append(row[b])
-                    cols.append(row[a])
-                    entries.append(column[b])
-        D = scipy.sparse.csr_matrix((entries, (rows, cols)), shape=K.shape)
-        with warnings.catch_warnings():  # a singular Jacobian (a wheel off its rail) gives NaN: refused below
-            warnings.simplefilter("ignore", scipy.sparse.linalg.MatrixRankWarning)
-            step = scipy.sparse.linalg.spsolve((D - K).tocsc(), -r)
-        if not np.all(np.isfinite(step)):
-            raise TTBI3DError(f"{failure}: the Jacobian is singular (a wheel off its rail, or a DOF without any stiffness)")
-        for _ in range(12):
-            trial = u + step
-            r_trial = residual(trial)
-            if np.linalg.norm(r_trial) <= np.linalg.norm(r):
-                break
-            step *= 0.5
-        else:
-            if np.linalg.norm(r) <= small:  # already converged: the residual is at round-off
-                return u
-            raise TTBI3DError(f"{failure}: no step along Newton's direction lowers the residual ({np.linalg.norm(r):.3g} N)")
-        u, r = trial, r_trial
-        if np.max(np.abs(step)) < tolerance and np.linalg.norm(r) <= small:
-            return u
-    raise TTBI3DError(failure)
-
-
-def _continued_curving_state(vehicle: Vehicle3D, contact: ContactTables, loads: np.ndarray, curvature: float) -> np.ndarray:
-    """steady_curving_state by continuation from the straight track's static state: the curve's
-    loads and curvature scaled by t from 0 to 1, each step from the last solution (a sharp curve,
-    where the flanges close, is out of Newton's reach from centred wheelsets); the step in t grows
-    after a success and halves after a failure, down to 1/256."""
-    u = static_state_3d(vehicle, contact)
-    t, step = 0.0, 0.25
-    while t < 1.0:
-        trial = min(1.0, t + step)
-        try:
-            u = steady_curving_state(vehicle, contact, vehicle.gravity + trial * (loads - vehicle.gravity), trial * curvature, u)
-            t, step = trial, 1.5 * step
-        except (TTBI3DError, np.linalg.LinAlgError):
-            step *= 0.5
-            if step < 1.0 / 256.0:
-                raise TTBI3DError(f"no steady curving state found: the continuation from straight track stalled at {100 * t:.0f} % of the curve's loads") from None
-    return u
-
-
-def _curving_start(vehicle: Vehicle3D, contact: ContactTables, loads: np.ndarray, curve: Curve, speed: float) -> np.ndarray:
-    """The steady curving state the crossing starts from; where there is none (a wheel lifts off
-    under the unbalanced force, or the wheelsets find no equilibrium within the contact), the
-    vehicle cannot run this curve at this speed in the model: CrossingNotCompleted, so that a
-    sweep records the speed instead of stopping."""
-    failures = (TTBI3DError, np.linalg.LinAlgError)
-    try:
-        try:
-            seated = static_state_3d(dataclasses.replace(vehicle, gravity=loads), contact)
-            return steady_curving_state(vehicle, contact, loads, curve.curvature, seated)
-        except failures:
-            return _continued_curving_state(vehicle, contact, loads, curve.curvature)
-    except failures as exc:
-        raise CrossingNotCompleted(
-            f"no steady curving state at {3.6 * speed:.0f} km/h on the {abs(curve.radius):g} m curve with cant {1e3 * curve.cant:g} mm "
-            f"(a wheel lifting off under the unbalanced force, or no wheelset equilibrium within the contact tables): {exc}"
-        ) from exc
-
-
-def static_wheel_loads(vehicle: Vehicle3D, contact: ContactTables, u: np.ndarray) -> np.ndarray:
-    """Q per wheel (left, right of each wheelset) in the state u at rest [N]."""
-    dofs = vehicle.wheelset_dofs
-    loads = [_wheelset_forces(contact, j, vehicle, u[dofs[j, 1]], u[dofs[j, 2]] if dofs[j, 2] >= 0 else 0.0)[2:] for j in range(dofs.shape[0])]
-    return np.concatenate(loads)
-
-
 def time_step_3d(vehicle: Vehicle3D, contact: ContactTables, speed: float, Q0: np.ndarray) -> float:
     """The step rule of the module docstring [s]."""
     m = vehicle.mass
@@ -478,31 +267,6 @@ def time_step_3d(vehicle: Vehicle3D, contact: ContactTables, speed: float, Q0: n
     dt = min(MAX_STEP, STEP_FRACTION * 2 * np.pi / omega) if omega > 0 else MAX_STEP
     rate = float(np.max(c_diag / m))
     return min(dt, DAMPING_FRACTION / rate) if rate > 0 else dt
-
-
-def curve_loads(vehicle: Vehicle3D, curve: Curve, speed: float) -> np.ndarray:
-    """The constant generalised forces on the vehicle's DOFs in the curve's track-following frame
-    [N, N m] (they replace `gravity`): per body of mass m, weight m g and the centrifugal force
-    m v^2 / R resolved on the canted track plane,
-        lateral (y, in the track plane, right positive)  m (g sin phi_t - (v^2 / R) cos phi_t),
-        normal (z, down positive)                        m (g cos phi_t + (v^2 / R) sin phi_t),
-    both at its centre of gravity (the DOFs' reference point: no roll moment), plus the
-    suspensions' force of the curved frames, curve_force / R. Exact in the cant angle: sin phi_t =
-    cant / s by the definition of the cant. g m is the body's weight in `gravity`."""
-    if vehicle.body_dofs is None or vehicle.curve_force is None:
-        raise TTBI3DError("a curved track needs the vehicle's bodies (Vehicle3D.body_dofs and curve_force, from vehicles_3d.crossing_inputs)")
-    if np.ptp(vehicle.b0) > 1e-12:
-        raise TTBI3DError("a curved track needs one rail-centre distance 2 b0 for every wheelset")
-    phi = curve.cant_angle(float(vehicle.b0[0]))
-    centripetal = speed**2 * curve.curvature  # [m/s2], signed as the curvature
-    load = np.array(vehicle.gravity, dtype=float)
-    for y, z in vehicle.body_dofs:
-        weight, mass = vehicle.gravity[z], vehicle.mass[z]
-        if y < 0 and mass > 0.0:
-            raise TTBI3DError("a curved track needs every body free to sway: a body without a lateral DOF could not carry its centrifugal force")
-        load[z] = weight * math.cos(phi) + mass * centripetal * math.sin(phi)
-        load[y] += weight * math.sin(phi) - mass * centripetal * math.cos(phi)
-    return load + curve.curvature * vehicle.curve_force
 
 
 def _channels(channels) -> tuple[np.ndarray, np.ndarray]:
@@ -548,7 +312,7 @@ def crossing3d(
 
     `curve`: a constant curve with cant over the whole model, in the track-following frame (Q
     normal to the track plane, Y in it; `curve_loads`, and the creepages' curve terms in the
-    kernel). The run starts from the steady curving state at this speed (`steady_curving_state`;
+    kernel). The run starts from the steady curving state at this speed (`states3d.steady_curving_state`;
     `initial_state` overrides it); static_Q (Q0 of the unloading) stays the level, straight
     track's. A curve of infinite radius takes the straight-track path unchanged.
 
@@ -569,7 +333,7 @@ def crossing3d(
     if curve is not None:
         gravity, curvature = curve_loads(vehicle, curve, speed), curve.curvature
         if curvature != 0.0 and initial_state is None:  # (an infinite radius adds exact zeros to gravity)
-            u_static = _curving_start(vehicle, contact, gravity, curve, speed)
+            u_static = curving_start(vehicle, contact, gravity, curve, speed)
     if initial_state is None:
         u, ud = u_static, np.zeros_like(u_static)
     else:
@@ -636,7 +400,7 @@ def _crossing_on_track(bridge, vehicle, contact, speed, points, irregularities, 
     except (TTBI3DError, np.linalg.LinAlgError) as exc:
         if curvature == 0.0:
             raise
-        raise CrossingNotCompleted(f"no steady curving state on the two-rail track at {3.6 * speed:.0f} km/h: {exc}") from exc  # as _curving_start
+        raise CrossingNotCompleted(f"no steady curving state on the two-rail track at {3.6 * speed:.0f} km/h: {exc}") from exc  # as states3d.curving_start
     dt = time_step if time_step is not None else min(time_step_3d(vehicle, contact, speed, Q0), track3d.track_time_step_3d(track, contact, vehicle, Q0, speed))
     n_steps = int(np.ceil((route / speed if duration is None else duration) / dt))
     stride = out_every if out_every is not None else max(1, int(np.floor(1.0 / (2000.0 * dt))))

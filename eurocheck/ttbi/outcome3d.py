@@ -22,7 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from eurocheck.ttbi.crossing3d import Crossing3DResult, CrossingNotCompleted, crossing3d, time_step_3d
+from eurocheck.ttbi.crossing3d import Crossing3DResult, crossing3d, time_step_3d
+from eurocheck.ttbi.errors3d import CrossingNotCompleted
 from eurocheck.ttbi.model3d import Setup3D
 from eurocheck.ttbi.processing import COMFORT_BAND, band_pass, low_pass
 from eurocheck.ttbi.running_safety import Governing, RunningSafety, largest_while, nadal_quotient, running_safety
@@ -273,7 +274,7 @@ def crossing_outcome_3d(setup: Setup3D, speed: float, profiles):
 
 def _no_result(setup: Setup3D, speed: float):
     """The vertical view of a crossing that did not complete: no samples, the step it would take."""
-    from eurocheck.ttbi.crossing3d import static_state_3d, static_wheel_loads
+    from eurocheck.ttbi.states3d import static_state_3d, static_wheel_loads
     from eurocheck.ttbi.simulate import CrossingResult
 
     u = static_state_3d(setup.vehicle, setup.contact)

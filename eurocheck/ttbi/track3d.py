@@ -41,7 +41,8 @@ import scipy.sparse.linalg
 
 from eurocheck.ttbi import _kernel3d
 from eurocheck.ttbi._track_kernel import thomas_factors
-from eurocheck.ttbi.crossing3d import TTBI3DError, static_state_3d, steady_curving_state, wheelset_newton
+from eurocheck.ttbi.errors3d import TTBI3DError
+from eurocheck.ttbi.states3d import static_state_3d, steady_curving_state, wheelset_newton
 from eurocheck.ttbi.track import STABILITY_FACTOR, TrackMesh, TrackModel, mesh
 
 #: The rail node's lateral damping rate c / m (fastener and lateral creep f22 / V) times the step
@@ -252,7 +253,7 @@ def _rails_at_wheelsets(track: Track3D, w: np.ndarray, theta: np.ndarray, wheel_
 def _steady_on_rails(vehicle, contact, loads: np.ndarray, u: np.ndarray, rails: np.ndarray, speed: float, curvature: float,
                      iterations: int = 30, tolerance: float = 1e-12) -> np.ndarray:  # fmt: skip
     """loads - K u + contact(u on `rails`) = 0 on every DOF, the contact at rest, by
-    crossing3d.wheelset_newton (the scheme of steady_curving_state, on displaced rails)."""
+    states3d.wheelset_newton (the scheme of steady_curving_state, on displaced rails)."""
 
     def wheelset_force(j, q):
         return sum(_side_contact(vehicle, contact, j, i, q, rails[j], speed, curvature) for i in range(2))
@@ -295,7 +296,7 @@ def start_on_track(vehicle, contact, track: Track3D, wheel_x: np.ndarray, loads:
     track takes the wheels' forces at rest (`wheel_forces_at_rest`); the wheelsets move with
     their rails by Delta (`_rail_shift`). With `reseat` the vehicle is re-seated on the deflected
     rails: in v = u - Delta the contact is that of level rails, so v is the level-rail state under
-    loads - K Delta (crossing3d.static_state_3d, or steady_curving_state in a curve); repeated
+    loads - K Delta (states3d.static_state_3d, or steady_curving_state in a curve); repeated
     until Delta changes by less than `tolerance` [m] (the rails' deflection hardly depends on it).
     In a curve the result is then polished on the deflected rails themselves (`_curving_on_track`).
     Without `reseat` (a given initial state) u is only moved by Delta. `moving`: the deflection

@@ -1,0 +1,15 @@
+"""The errors of the 3D crossing (`crossing3d`, `states3d`, `track3d`)."""
+
+from __future__ import annotations
+
+from eurocheck.ttbi.simulate import TTBIError
+
+
+class TTBI3DError(TTBIError):
+    """The 3D crossing could not be computed (bad input, no static equilibrium, divergence)."""
+
+
+class CrossingNotCompleted(TTBI3DError):
+    """The integration left the model's range: a wheelset beyond its contact table (a derailment in
+    the model) or a result that is not a finite number. The sweep records the crossing as not
+    completed instead of stopping."""
