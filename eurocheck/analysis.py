@@ -61,7 +61,7 @@ class AnalysisResult:
     phi_double_prime: float  # EN 1991-2 Annex C, track irregularities, v > 22 m/s [-]
     dynamic_analysis: en1991_2.DynamicAnalysisDecision | None = None  # EN 1991-2 Figure 6.9
     pn: PolishResponse | None = None
-    ttbi_governing: dict | None = None  # "deck_acceleration", "wheel_unloading" (, "nadal" in 3D): (train, speed, realisation, CrossingResult, Profile)
+    ttbi_governing: dict | None = None  # "deck_acceleration", "wheel_unloading" (and in 3D ttbi.sweep.GOVERNED_SAFETY): (train, speed, realisation, CrossingResult, Profile)
     ttbi_step_check: dict | None = None  # the governing crossing again with half the time step
     #: 3D TTBI with ttbi.critical_speed: each vehicle train's linear critical speed (eurocheck.ttbi.hunting)
     vehicle_critical_speeds: tuple = ()
@@ -154,8 +154,10 @@ def _governing_value(response: TrainResponse, key: str) -> float:
     """The train's largest value of the quantity whose crossing `key` names (sweep.governing)."""
     if key == "wheel_unloading":
         return float(response.ttbi.wheel_unloading.max())
-    if key == "nadal":
-        return float(np.nanmax(response.ttbi.running_safety.values["nadal"], initial=-np.inf))
+    from eurocheck.ttbi.sweep import GOVERNED_SAFETY
+
+    if key in GOVERNED_SAFETY:  # a 3D running-safety maximum (NaN where a wheel lifted off: never governs)
+        return float(np.nanmax(response.ttbi.running_safety.values[key], initial=-np.inf))
     return float(response.sweep.acceleration_max.max())
 
 

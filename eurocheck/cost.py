@@ -235,7 +235,7 @@ def _dominant_key(case: Case, train_index: int, n_speeds: int) -> str:
 
 
 def _ttbi_parts(case: Case, dyn: _Dynamics) -> tuple[list, int, float]:
-    from eurocheck.ttbi.outputs import track_model
+    from eurocheck.ttbi.outputs import HALVING_CHECK_3D_KEYS, track_model
     from eurocheck.ttbi.simulate import crossing_time_step
 
     settings = case.ttbi
@@ -260,8 +260,8 @@ def _ttbi_parts(case: Case, dyn: _Dynamics) -> tuple[list, int, float]:
         if model is not None:
             per_step += per_track_node * track_rows * (route + vehicle.length + 40.0) / model.spacing
         # every realisation at every speed, and the governing crossing again at half the step (3D: up
-        # to three distinct governing crossings, ttbi.outputs._halving_check_3d)
-        halving = 2.0 * min(3, speeds.size * runs_per_speed) if settings.model == "3d" else 2.0
+        # to one distinct governing crossing per key of ttbi.outputs.HALVING_CHECK_3D_KEYS)
+        halving = 2.0 * min(len(HALVING_CHECK_3D_KEYS), speeds.size * runs_per_speed) if settings.model == "3d" else 2.0
         total = float(steps.sum()) * runs_per_speed + halving * float(steps.max())
         samples_total += total
         runs += speeds.size * runs_per_speed + int(halving // 2)  # the halving check's crossings

@@ -13,6 +13,8 @@ from eurocheck.config.loader import load
 from eurocheck.report import context as report_context
 from eurocheck.report.render import render_html
 from eurocheck.ttbi.outcome3d import nadal_wheel_history
+from eurocheck.ttbi.outputs import HALVING_CHECK_3D_KEYS
+from eurocheck.ttbi.sweep import GOVERNED_SAFETY
 
 CASE_3D = (
     MINIMAL.replace('method = "moving_load"', 'method = "ttbi"')
@@ -83,13 +85,18 @@ def test_the_vertical_model_has_no_running_safety_section(judged, write_toml):
 
 def test_the_halving_check_runs_every_distinct_governing_crossing(judged):
     """The 3D step check runs again, at half the step, each distinct crossing that governs the deck
-    acceleration, the unloading or the Nadal quotient (a running-safety maximum from another speed
-    or realisation than the deck's was not step-checked before), and keeps each quantity's largest
-    change; the crossing at its own step is the sweep's, not a second run."""
+    acceleration, the unloading, Nadal, the guiding forces' sum or rms, or a Messina coefficient (a
+    running-safety maximum from another speed or realisation than the deck's was not step-checked
+    before), and keeps each quantity's largest change; the crossing at its own step is the
+    sweep's, not a second run."""
     result, _ = judged
     found = result.ttbi_governing
-    distinct = {(found[k][0], found[k][1], found[k][2]) for k in ("deck_acceleration", "wheel_unloading", "nadal") if k in found}
-    assert len(distinct) == 2  # the deck's crossing is seed 6's, the unloading's and Nadal's seed 5's
+    assert set(found) == set(HALVING_CHECK_3D_KEYS)
+    distinct = {(found[k][0], found[k][1], found[k][2]) for k in HALVING_CHECK_3D_KEYS}
+    assert len(distinct) >= 2  # the deck's crossing is seed 6's, the unloading's and Nadal's seed 5's
+    for key in GOVERNED_SAFETY:  # each governing crossing holds its quantity's envelope maximum
+        train, speed, realisation, view, _ = found[key]
+        assert getattr(view.maxima_3d.safety, key).value == pytest.approx(np.nanmax(result.trains[0].ttbi.running_safety.values[key]), rel=1e-12)
     check = result.ttbi_step_check
     assert sorted((c["train"], round(c["speed_kmh"], 6)) for c in check["crossings"]) == sorted((t, round(v * 3.6, 6)) for t, v, _ in distinct)
     assert check["relative_change"] == max(check["relative_changes"].values())

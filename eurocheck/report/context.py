@@ -233,7 +233,7 @@ def _ttbi(result: AnalysisResult, checks: list[CheckResult]) -> dict | None:
         crossings = check.get("crossings")
         if crossings and len(crossings) > 1:
             each = ", ".join(f"{c['train']} at {c['speed_kmh']:.0f} km/h" + (f", seed {c['seed']}" if c.get("seed") is not None else "") + f": {100 * c['relative_change']:.3f} %" for c in crossings)
-            step += f" The governing crossings of the deck acceleration, the unloading and the Nadal quotient run again with half the step move their maxima by at most ({each})."
+            step += f" The governing crossings of the deck acceleration, the unloading, Nadal, the guiding forces and the Messina coefficients run again with half the step move their maxima by at most ({each})."
         else:
             step += f" The governing crossing ({check['train']} at {check['speed_kmh']:.0f} km/h) run again with half the step moves its maxima by {100 * check['relative_change']:.3f} %."
     curves_u = [(r.train.name, r.sweep.speeds * 3.6, r.ttbi.wheel_unloading) for r in result.trains]

@@ -73,13 +73,15 @@ def _halving_check(case, bridge, found, points) -> dict | None:
 
 
 #: The 3D governing crossings the halving check runs again: each distinct one of these (the
-#: running-safety maxima often come from another speed or realisation than the deck's).
-HALVING_CHECK_3D_KEYS = ("deck_acceleration", "wheel_unloading", "nadal")
+#: running-safety maxima often come from another speed or realisation than the deck's): the deck
+#: acceleration, the unloading and every running-safety maximum of ttbi.sweep.GOVERNED_SAFETY (Nadal,
+#: the guiding forces' sum and rms, the Messina overturning and derailment coefficients).
+HALVING_CHECK_3D_KEYS = ("deck_acceleration", "wheel_unloading", "nadal", "guiding_force_sum", "instability_rms", "overturning", "derailment")
 
 
 def _halving_check_3d(case, bridge, found, points) -> dict | None:
     """Each distinct 3D governing crossing (HALVING_CHECK_3D_KEYS: deck acceleration, unloading,
-    Nadal) at its step and at half of it: the deck acceleration, the unloading, both carbody
+    Nadal, guiding forces, Messina coefficients) at its step and at half of it: the deck acceleration, the unloading, both carbody
     accelerations and every running-safety maximum compared, each by its rule quantity's name, the
     largest change over the crossings kept (`convergence_gaps` turns the changes above
     STEP_CHECK_TOLERANCE into gaps). train and speed_kmh name the crossing of the largest change."""

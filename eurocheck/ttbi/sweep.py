@@ -223,6 +223,12 @@ def ttbi_envelope(name: str, points: np.ndarray, speeds: np.ndarray, runs: list,
     return dataclasses.replace(swept, envelope=dataclasses.replace(swept.envelope, profile_components=components))
 
 
+#: The 3D running-safety maxima (fields of running_safety.RunningSafety) whose governing crossing is
+#: kept besides the deck acceleration's and the unloading's: the step-halving check runs each
+#: distinct one again (ttbi.outputs.HALVING_CHECK_3D_KEYS).
+GOVERNED_SAFETY = ("nadal", "guiding_force_sum", "instability_rms", "overturning", "derailment")
+
+
 @dataclass
 class _Envelopes:
     """The envelopes while the crossings come in: per speed i (and output point), the maxima so
@@ -293,8 +299,9 @@ class _Envelopes:
             if self.safety is None:
                 self.safety = SafetyEnvelopeBuilder(self.unloading.size)
             self.safety.take(i, k, m)
-            self.best.setdefault("nadal", (-np.inf, None))
-            self._take_best("nadal", m.safety.nadal.value, governing)  # NaN (a lifted wheel) never governs
+            for quantity in GOVERNED_SAFETY:
+                self.best.setdefault(quantity, (-np.inf, None))
+                self._take_best(quantity, getattr(m.safety, quantity).value, governing)  # NaN (a lifted wheel) never governs
         self._take_best("deck_acceleration", float(m.deck_acceleration.max()), governing)
         self._take_best("wheel_unloading", m.wheel_unloading, governing)
 
