@@ -81,10 +81,11 @@ HALVING_CHECK_3D_KEYS = ("deck_acceleration", "wheel_unloading", "nadal", "guidi
 
 def _halving_check_3d(case, bridge, found, points) -> dict | None:
     """Each distinct 3D governing crossing (HALVING_CHECK_3D_KEYS: deck acceleration, unloading,
-    Nadal, guiding forces, Messina coefficients) at its step and at half of it: the deck acceleration, the unloading, both carbody
-    accelerations and every running-safety maximum compared, each by its rule quantity's name, the
-    largest change over the crossings kept (`convergence_gaps` turns the changes above
-    STEP_CHECK_TOLERANCE into gaps). train and speed_kmh name the crossing of the largest change."""
+    Nadal, guiding forces, Messina coefficients) at its step and at half of it: the deck
+    acceleration, the unloading, both carbody accelerations and every running-safety maximum
+    compared, each by its rule quantity's name, the largest change over the crossings kept
+    (`convergence_gaps` turns the changes above STEP_CHECK_TOLERANCE into gaps). train and
+    speed_kmh name the crossing of the largest change."""
     checked, seen = [], set()
     seeds = case.ttbi.irregularity not in ("none", "file")
     for key in HALVING_CHECK_3D_KEYS:
