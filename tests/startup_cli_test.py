@@ -64,3 +64,15 @@ def test_a_moving_load_check_without_pdf_imports_no_report_or_ttbi_libraries():
     for heavy in ("matplotlib", "weasyprint", "pandas", "scipy.signal", "scipy.stats", "eurocheck.ttbi.simulate", "eurocheck.results_json",
                   "scipy.linalg", "scipy.sparse", "dask"):
         assert heavy not in imported, heavy
+
+
+def test_no_module_imports_pint_before_units_does():
+    """pint imports Dask (0.3 s) whenever it is installed, unless eurocheck.units imports it first
+    (units._import_pint_without_dask): a module that imported pint itself, first, brought Dask
+    back into every command that reached it (`eurocheck rules` through eurocheck.checks)."""
+    code = "import sys; import eurocheck.checks.evaluate, eurocheck.checks.selection; print('dask' in sys.modules)"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.strip() == "False"
+    direct = [p for p in (ROOT / "eurocheck").rglob("*.py") if p.name != "units.py" and any(
+        line.startswith(("import pint", "from pint")) for line in p.read_text(encoding="utf-8").splitlines())]
+    assert direct == []

@@ -8,13 +8,12 @@ import operator
 from collections.abc import Callable
 from dataclasses import dataclass
 
-import pint
 
 from eurocheck.analysis import AnalysisResult
 from eurocheck.checks import expressions
 from eurocheck.checks.quantities import NAMED_INPUTS, QUANTITIES, Incomplete, NotComputed, Record, Unknown, variables_for
 from eurocheck.checks.rules import Rule, RuleSet
-from eurocheck.units import ureg
+from eurocheck.units import pint, ureg  # pint as units imports it: without Dask
 
 PASS, FAIL, NOT_EVALUATED, NOT_APPLICABLE = "PASS", "FAIL", "NOT EVALUATED", "NOT APPLICABLE"
 

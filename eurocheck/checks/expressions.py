@@ -27,9 +27,8 @@ from dataclasses import dataclass
 from typing import Callable, Mapping
 
 import numpy as np
-import pint
 
-from eurocheck.units import QuantityError, quantity_from_text, ureg
+from eurocheck.units import QuantityError, pint, quantity_from_text, ureg  # pint as units imports it: without Dask
 
 #: Longest expression accepted [characters]; the longest shipped one has about 130.
 MAX_TEXT = 500

@@ -48,12 +48,11 @@ from pathlib import Path
 from typing import get_args
 
 import numpy as np
-import pint
 
 from eurocheck.checks import expressions
 from eurocheck.checks.quantities import NAMED_INPUTS, QUANTITIES, probe_variables
 from eurocheck.config.schema import Analysis, Bridge, Track
-from eurocheck.units import QuantityError, quantity_from_text, unit_from_text, ureg
+from eurocheck.units import QuantityError, pint, quantity_from_text, unit_from_text, ureg  # pint as units imports it: without Dask
 
 CONFIDENCE_MARKS = ("seed", "public", "verify")
 COMPARATORS = ("<=", "<", ">=", ">")
