@@ -67,7 +67,7 @@ def test_a_lift_off_over_the_deck_is_a_gap_of_the_quotients_in_3d_only():
 
 
 def test_each_gap_names_the_crossing_and_step_that_showed_it():
-    """With several crossings step-checked (deck acceleration, unloading, Nadal), a quantity's gap
+    """With several crossings step-checked (deck acceleration, unloading, Nadal, ...), a quantity's gap
     names the crossing where its own change was largest, with that crossing's seed and step."""
     check = {
         "time_step_s": 1.2e-4, "train": "HSLM-A3", "speed_kmh": 390.0,

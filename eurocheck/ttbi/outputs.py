@@ -7,7 +7,7 @@ import numpy as np
 
 from eurocheck.ttbi.processing import maxima
 from eurocheck.ttbi.simulate import crossing
-from eurocheck.ttbi.sweep import history_of
+from eurocheck.ttbi.sweep import GOVERNED_SAFETY, history_of
 from eurocheck.ttbi.track import TRACK_MODELS, user_track
 
 
@@ -76,7 +76,7 @@ def _halving_check(case, bridge, found, points) -> dict | None:
 #: running-safety maxima often come from another speed or realisation than the deck's): the deck
 #: acceleration, the unloading and every running-safety maximum of ttbi.sweep.GOVERNED_SAFETY (Nadal,
 #: the guiding forces' sum and rms, the Messina overturning and derailment coefficients).
-HALVING_CHECK_3D_KEYS = ("deck_acceleration", "wheel_unloading", "nadal", "guiding_force_sum", "instability_rms", "overturning", "derailment")
+HALVING_CHECK_3D_KEYS = ("deck_acceleration", "wheel_unloading", *GOVERNED_SAFETY)
 
 
 def _halving_check_3d(case, bridge, found, points) -> dict | None:

@@ -105,7 +105,7 @@ def unloaded_deck(result: CrossingResult, deck_length: float, held: bool = False
 class TTBISweep:
     sweep: SweepResult
     envelope: TTBIEnvelope
-    governing: dict  # "deck_acceleration" / "wheel_unloading" (/ "nadal", 3D): (speed, realisation, CrossingResult, Profile)
+    governing: dict  # "deck_acceleration" / "wheel_unloading" (/ GOVERNED_SAFETY, 3D): (speed, realisation, CrossingResult, Profile)
 
 
 def profiles(irregularity: str, realisations: int, seed: int, start: float, end: float, measured=None) -> tuple[list[Profile | None], list[float], float | None]:
