@@ -8,7 +8,6 @@ import operator
 from collections.abc import Callable
 from dataclasses import dataclass
 
-
 from eurocheck.analysis import AnalysisResult
 from eurocheck.checks import expressions
 from eurocheck.checks.quantities import NAMED_INPUTS, QUANTITIES, Incomplete, NotComputed, Record, Unknown, variables_for
