@@ -22,15 +22,14 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 
+from common import APPROACH, SPEED, timed  # noqa: E402
 from eurocheck.bridges.modal import spline_pieces  # noqa: E402
 from eurocheck.bridges.continuous import Section, continuous_bridge  # noqa: E402
 from eurocheck.ttbi.crossing3d import Bridge3D, RailIrregularities, conical_contact, crossing3d, flat_contact, from_vertical  # noqa: E402
 from eurocheck.ttbi.simulate import WHEEL_RADIUS, crossing, hertz_constant  # noqa: E402
 from eurocheck.ttbi.vehicles import hslm_vehicle_train  # noqa: E402
-from test_ttbi_3d_kernel import B0, K_CREEP, R0, car_3d  # noqa: E402
+from test_ttbi_3d_kernel import K_CREEP, R0, car_3d  # noqa: E402
 
-SPEED = 390 / 3.6  # [m/s]
-APPROACH = 100.0  # [m]
 
 
 def bridge(n_modes: int, L: float = 25.0, mass: float = 33.1e3, b: float = 0.75) -> Bridge3D:
@@ -73,16 +72,6 @@ def run(cars: int, n_modes: int, step_scale: float = 1.0):
     track = irregularities(2 * APPROACH + deck.deck_length + vehicle.length + 10.0)
     first = crossing3d(deck, vehicle, contact, SPEED, [12.5], track, approach=APPROACH, duration=1e-3)
     return lambda: crossing3d(deck, vehicle, contact, SPEED, [12.5], track, approach=APPROACH, time_step=first.time_step * step_scale)
-
-
-def timed(job, repeat: int):
-    results, walls, cpus = None, [], []
-    for _ in range(repeat):
-        wall, cpu = time.perf_counter(), time.process_time()
-        results = job()
-        walls.append(time.perf_counter() - wall)
-        cpus.append(time.process_time() - cpu)
-    return results, min(walls), min(cpus)
 
 
 def vertical_case(repeat: int) -> None:

@@ -14,31 +14,15 @@ from __future__ import annotations
 
 import argparse
 import time
-from pathlib import Path
 
-from eurocheck.bridges.build import build_bridge
-from eurocheck.config.loader import load
+from common import APPROACH, SPEED, d51_bridge_and_train, timed
+
 from eurocheck.ttbi.errors3d import TTBI3DError
 from eurocheck.ttbi.irregularity import PROFILE_CLASSES
 from eurocheck.ttbi.model3d import WheelRailSpec, irregularity_grid, setup_3d
 from eurocheck.ttbi.outcome3d import crossing_maxima_3d
 from eurocheck.ttbi.rail_irregularity import rail_profiles
 from eurocheck.ttbi.simulate import crossing
-
-EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "d51-slab-25m-ttbi" / "bridge.toml"
-SPEED = 390 / 3.6  # [m/s]
-APPROACH = 100.0  # [m]
-
-
-def timed(job, repeat: int):
-    out, walls, cpus = None, [], []
-    for _ in range(repeat):
-        wall, cpu = time.perf_counter(), time.process_time()
-        out = job()
-        walls.append(time.perf_counter() - wall)
-        cpus.append(time.process_time() - cpu)
-    return out, min(walls), min(cpus)
-
 
 def report(name: str, job, repeat: int) -> None:
     try:
@@ -56,9 +40,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--repeat", type=int, default=2)
     args = parser.parse_args()
-    case = load(EXAMPLE)
-    bridge = build_bridge(case, case.damping)[0].as_modal()
-    train = case.vehicles[0]
+    case, bridge, train = d51_bridge_and_train()
     (profiles, wall, cpu) = timed(lambda: rail_profiles(PROFILE_CLASSES["d51-alert-limit"], irregularity_grid(bridge, train, APPROACH), seed=1), 1)
     print(f"one alert-limit per-rail realisation ({profiles.x.size} points, 2000 waves x 4 components): wall {wall:.2f} s, CPU {cpu:.2f} s")
     setups = {}

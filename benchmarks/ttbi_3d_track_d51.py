@@ -20,13 +20,11 @@ import os
 import sys
 import tempfile
 import time
-from pathlib import Path
 
 if "--cold" in sys.argv:  # before numba is imported: every kernel compiles
     os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="eurocheck-numba-")
 
-from eurocheck.bridges.build import build_bridge  # noqa: E402
-from eurocheck.config.loader import load  # noqa: E402
+from common import APPROACH, SPEED, d51_bridge_and_train, timed  # noqa: E402
 from eurocheck.kernels import announced_compilation  # noqa: E402
 from eurocheck.ttbi.crossing3d import crossing3d  # noqa: E402
 from eurocheck.ttbi.errors3d import TTBI3DError  # noqa: E402
@@ -35,21 +33,6 @@ from eurocheck.ttbi.model3d import WheelRailSpec, irregularity_grid, setup_3d  #
 from eurocheck.ttbi.rail_irregularity import rail_profiles  # noqa: E402
 from eurocheck.ttbi.simulate import crossing  # noqa: E402
 from eurocheck.ttbi.track import ballastless_d51  # noqa: E402
-
-EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "d51-slab-25m-ttbi" / "bridge.toml"
-SPEED = 390 / 3.6  # [m/s]
-APPROACH = 100.0  # [m]
-
-
-def timed(job, repeat: int):
-    out, walls, cpus = None, [], []
-    for _ in range(repeat):
-        wall, cpu = time.perf_counter(), time.process_time()
-        out = job()
-        walls.append(time.perf_counter() - wall)
-        cpus.append(time.process_time() - cpu)
-    return out, min(walls), min(cpus)
-
 
 def run(setup):
     """One crossing: its result, or the reason it did not complete (timed either way)."""
@@ -74,9 +57,7 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=2)
     parser.add_argument("--cold", action="store_true", help="compile every kernel into an empty numba cache (the first compile time)")
     args = parser.parse_args()
-    case = load(EXAMPLE)
-    bridge = build_bridge(case, case.damping)[0].as_modal()
-    train = case.vehicles[0]
+    case, bridge, train = d51_bridge_and_train()
     track = ballastless_d51()
     profiles = rail_profiles(PROFILE_CLASSES["d51-alert-limit"], irregularity_grid(bridge, train, APPROACH), seed=1)
     setups = {
