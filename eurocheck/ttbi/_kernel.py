@@ -173,6 +173,15 @@ def modal_propagator(omega, zeta, dt):
 
 
 @numba.njit(cache=True)
+def midstep_load(modal, modal_prev, modal_mid, first):
+    """The modal load at the step's midpoint into modal_mid: 1.5 f - 0.5 f- (module docstring), f
+    itself at the first step; modal_prev takes f for the next step."""
+    for m in range(modal.size):
+        modal_mid[m] = modal[m] if first else 1.5 * modal[m] - 0.5 * modal_prev[m]
+        modal_prev[m] = modal[m]
+
+
+@numba.njit(cache=True)
 def modal_step(q, qd, f0, f1, propagator):
     """Advance every mode over one step under the force going linearly from f0 to f1."""
     a11, a12, a21, a22, g0, g1, h0, h1 = propagator[0], propagator[1], propagator[2], propagator[3], propagator[4], propagator[5], propagator[6], propagator[7]

@@ -205,6 +205,20 @@ def _wheel_contact(i, s, r0, speed, zw, yw, phi_w, ydw, phid_w, psi_w, psid_w, z
 
 
 @_callee
+def _take_wheel_forces(work, w, dof_z, dof_y, dof_roll, dof_yaw, Y, Q, flange, touching, force_v):
+    """Wheel w's contact (`work` of _wheel_contact): its Y, Q, flange and touching flags, and its
+    forces on its wheelset's DOFs (a DOF index below 0: that freedom is absent)."""
+    Y[w], Q[w], flange[w], touching[w] = -work[0], -work[1], work[4], work[5]
+    force_v[dof_z] += work[1]
+    if dof_y >= 0:
+        force_v[dof_y] += work[0]
+    if dof_roll >= 0:
+        force_v[dof_roll] += work[2]
+    if dof_yaw >= 0:
+        force_v[dof_yaw] += work[3]
+
+
+@_callee
 def _contact_forces(front, speed, lateral, q, qd, u, ud, force_v, ws_offset, ws_dof, b0, r0,
                     on, phi, irr, irr_x0, irr_dx,
                     e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature,
@@ -229,15 +243,7 @@ def _contact_forces(front, speed, lateral, q, qd, u, ud, force_v, ws_offset, ws_
             centre += 0.5 * y_rail
             _wheel_contact(i, s, r0[j], speed, zw, yw, phi_w, ydw, phid_w, psi_w, psid_w, z_rail, y_rail, yd_rail,
                            e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature, work)  # fmt: skip
-            w = 2 * j + i
-            Y[w], Q[w], flange[w], touching[w] = -work[0], -work[1], work[4], work[5]
-            force_v[dof_z] += work[1]
-            if dof_y >= 0:
-                force_v[dof_y] += work[0]
-            if dof_roll >= 0:
-                force_v[dof_roll] += work[2]
-            if dof_yaw >= 0:
-                force_v[dof_yaw] += work[3]
+            _take_wheel_forces(work, 2 * j + i, dof_z, dof_y, dof_roll, dof_yaw, Y, Q, flange, touching, force_v)
         offset[j] = yw - centre
 
 

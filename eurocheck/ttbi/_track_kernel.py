@@ -16,7 +16,7 @@ import math
 import numba
 import numpy as np
 
-from eurocheck.ttbi._kernel import _profile, modal_step, record_sample, suspension_forces, zhai_step
+from eurocheck.ttbi._kernel import _profile, midstep_load, modal_step, record_sample, suspension_forces, zhai_step
 
 
 @numba.njit(cache=True)
@@ -254,9 +254,7 @@ def integrate_track(
         if step == n_steps:
             break
         # the bridge under its load at the step's midpoint (1.5 f - 0.5 f-), held over the step
-        for m in range(n_m):
-            modal_mid[m] = modal[m] if step == 0 else 1.5 * modal[m] - 0.5 * modal_prev[m]
-            modal_prev[m] = modal[m]
+        midstep_load(modal, modal_prev, modal_mid, step == 0)
         modal_step(q, qd, modal_mid, modal_mid, propagator)
         zhai_step(u, ud, udd, udd_prev, dt, step == 0)
         zhai_step(z[:layers], zd[:layers], zdd[:layers], zdd_prev[:layers], dt, step == 0)

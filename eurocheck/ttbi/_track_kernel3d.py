@@ -25,8 +25,8 @@ import math
 import numba
 import numpy as np
 
-from eurocheck.ttbi._kernel import _dot, modal_step, zhai_step
-from eurocheck.ttbi._kernel3d import RIGHT, Y_LEFT, Z_LEFT, _callee, _channels, _csr_force, _deck_points, _rails_at, _value, _wheel_contact
+from eurocheck.ttbi._kernel import _dot, midstep_load, modal_step, zhai_step
+from eurocheck.ttbi._kernel3d import RIGHT, Y_LEFT, Z_LEFT, _callee, _channels, _csr_force, _deck_points, _rails_at, _take_wheel_forces, _value, _wheel_contact
 from eurocheck.ttbi._track_kernel import beam_forces, hermite, two_beam_forces
 
 R_Z_LEFT, R_Z_RIGHT, R_Y_LEFT, R_Y_RIGHT, SLAB = 0, 1, 2, 3, 4
@@ -82,14 +82,7 @@ def _rail_contact(front, speed, u, ud, force_v, ws_offset, ws_dof, b0, r0, irr, 
             _wheel_contact(i, s, r0[j], speed, zw, yw, phi_w, ydw, phid_w, psi_w, psid_w, z_rail, y_rail, yd_rail,
                            e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature, work)  # fmt: skip
             wh = 2 * j + i
-            Y[wh], Q[wh], flange[wh], touching[wh] = -work[0], -work[1], work[4], work[5]
-            force_v[dof_z] += work[1]
-            if dof_y >= 0:
-                force_v[dof_y] += work[0]
-            if dof_roll >= 0:
-                force_v[dof_roll] += work[2]
-            if dof_yaw >= 0:
-                force_v[dof_yaw] += work[3]
+            _take_wheel_forces(work, wh, dof_z, dof_y, dof_roll, dof_yaw, Y, Q, flange, touching, force_v)
             _deposit(vz, Q[wh], h1, h2, h3, h4, force_r, moments)
             _deposit(vy, Y[wh], h1, h2, h3, h4, force_r, moments)
         offset[j] = yw - centre
@@ -210,9 +203,7 @@ def integrate3d_track(
             k_out += 1
         if step == n_steps:
             break
-        for m in range(n_m):
-            modal_mid[m] = modal[m] if step == 0 else 1.5 * modal[m] - 0.5 * modal_prev[m]
-            modal_prev[m] = modal[m]
+        midstep_load(modal, modal_prev, modal_mid, step == 0)
         modal_step(q, qd, modal_mid, modal_mid, propagator)
         zhai_step(u, ud, udd, udd_prev, dt, step == 0)
         zhai_step(w, wd, wdd, wdd_prev, dt, step == 0)
