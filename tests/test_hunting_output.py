@@ -9,6 +9,7 @@ import sys
 import numpy as np
 import pytest
 from conftest import MINIMAL
+from test_vehicles_3d import CAR_3D_TOML, CAR_TOML
 
 from eurocheck.config.loader import load
 from eurocheck.errors import InputError
@@ -17,20 +18,8 @@ from eurocheck.ttbi.model3d import rail_profile, wheel_profile, wheel_radius
 from eurocheck.wheel_rail import vehicle_stability
 from eurocheck.wheel_rail.geometry import contact_table
 
-# one 25 m car with every 3D key (tests/test_vehicles_3d.py), on a 1:20 cone (hunts in the range)
-CAR = (
-    '\n[[ttbi.cars]]\nname = "3D car"\ncars = 1\ncar_length = "25 m"\nbogie_distance = "17.5 m"\nwheelbase = "2.5 m"\n'
-    'carbody_mass = "29.2 t"\ncarbody_pitch_inertia = "1.19e6 kg*m^2"\nbogie_mass = "3500 kg"\nbogie_pitch_inertia = "1240 kg*m^2"\n'
-    'wheelset_mass = "2000 kg"\nprimary_stiffness = "1380 kN/m"\nprimary_damping = "20 kN*s/m"\nsecondary_stiffness = "700 kN/m"\n'
-    'secondary_damping = "43 kN*s/m"\n'
-    'carbody_roll_inertia = "119328 kg*m^2"\ncarbody_yaw_inertia = "1957888 kg*m^2"\ncarbody_cg_height = "1.712 m"\n'
-    'bogie_roll_inertia = "2835 kg*m^2"\nbogie_yaw_inertia = "4235 kg*m^2"\nbogie_cg_height = "0.5 m"\n'
-    'wheelset_roll_inertia = "1000 kg*m^2"\nwheelset_yaw_inertia = "1000 kg*m^2"\nwheelset_cg_height = "0.43 m"\n'
-    'primary_stiffness_x = "12500 kN/m"\nprimary_stiffness_y = "120000 kN/m"\nprimary_damping_x = "9 kN*s/m"\n'
-    'primary_damping_y = "27.9 kN*s/m"\nprimary_semi_spacing = "1.05 m"\nprimary_height = "0.78 m"\n'
-    'secondary_stiffness_x = "2500 kN/m"\nsecondary_stiffness_y = "240 kN/m"\nsecondary_damping_x = "30 kN*s/m"\n'
-    'secondary_damping_y = "30 kN*s/m"\nsecondary_semi_spacing = "1.01 m"\nsecondary_height = "0.7585 m"\n'
-)
+# one 25 m car with the required 3D keys (tests/test_vehicles_3d.py), on a 1:20 cone (hunts in the range)
+CAR = CAR_TOML + CAR_3D_TOML
 CASE = (
     MINIMAL.replace('method = "moving_load"', 'method = "ttbi"').replace('use = ["HSLM-A1"]', "use = []")
     .replace('speed_min = "200 km/h"', 'speed_min = "240 km/h"').replace('speed_max = "300 km/h"', 'speed_max = "250 km/h"')
@@ -111,7 +100,7 @@ def test_the_report_states_it(write_toml):
     result = analysis.run(case)
     context = report_context.build(result, evaluate(selection.select(case), result), selection.select(case))
     (sentence,) = context["ttbi"]["hunting"]
-    assert sentence.startswith(f"3D car: {report_context.kmh(result.vehicle_critical_speeds[0].speed)}, hunting at")
+    assert sentence.startswith(f"3D cars: {report_context.kmh(result.vehicle_critical_speeds[0].speed)}, hunting at")
     assert "Linear critical speed (hunting) of the vehicle models" in render_html(context)
 
 

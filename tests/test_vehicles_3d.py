@@ -197,13 +197,14 @@ def test_vehicle_without_lateral_data_is_its_own_vertical_plane():
     np.testing.assert_allclose(vehicle.static_wheel_loads_per_rail().sum(axis=1), vehicle.static_wheel_loads(), rtol=1e-12)
 
 
-_CAR_TOML = (
+#: One 25 m car of [[ttbi.cars]] with the vertical-plane keys, and its required 3D keys.
+CAR_TOML = (
     '\n[[ttbi.cars]]\nname = "3D cars"\ncars = 1\ncar_length = "25 m"\nbogie_distance = "17.5 m"\nwheelbase = "2.5 m"\n'
     'carbody_mass = "29.2 t"\ncarbody_pitch_inertia = "1.19e6 kg*m^2"\nbogie_mass = "3500 kg"\nbogie_pitch_inertia = "1240 kg*m^2"\n'
     'wheelset_mass = "2000 kg"\nprimary_stiffness = "1380 kN/m"\nprimary_damping = "20 kN*s/m"\nsecondary_stiffness = "700 kN/m"\n'
     'secondary_damping = "43 kN*s/m"\n'
 )
-_CAR_3D_TOML = (
+CAR_3D_TOML = (
     'carbody_roll_inertia = "119328 kg*m^2"\ncarbody_yaw_inertia = "1957888 kg*m^2"\ncarbody_cg_height = "1.712 m"\n'
     'bogie_roll_inertia = "2835 kg*m^2"\nbogie_yaw_inertia = "4235 kg*m^2"\nbogie_cg_height = "0.5 m"\n'
     'wheelset_roll_inertia = "1000 kg*m^2"\nwheelset_yaw_inertia = "1000 kg*m^2"\nwheelset_cg_height = "0.43 m"\n'
@@ -211,8 +212,9 @@ _CAR_3D_TOML = (
     'primary_damping_y = "27.9 kN*s/m"\nprimary_semi_spacing = "1.05 m"\nprimary_height = "0.78 m"\n'
     'secondary_stiffness_x = "2500 kN/m"\nsecondary_stiffness_y = "240 kN/m"\nsecondary_damping_x = "30 kN*s/m"\n'
     'secondary_damping_y = "30 kN*s/m"\nsecondary_semi_spacing = "1.01 m"\nsecondary_height = "0.7585 m"\n'
-    'anti_roll_stiffness = "2 MN*m/rad"\nyaw_damping = "250 kN*s/m"\nyaw_damper_semi_spacing = "1.3 m"\n'
 )
+#: The optional 3D keys: anti-roll bar and yaw dampers.
+CAR_3D_OPTIONAL_TOML = 'anti_roll_stiffness = "2 MN*m/rad"\nyaw_damping = "250 kN*s/m"\nyaw_damper_semi_spacing = "1.3 m"\n'
 
 
 def test_custom_3d_car_from_bridge_toml(write_toml):
@@ -224,8 +226,8 @@ def test_custom_3d_car_from_bridge_toml(write_toml):
 
     from eurocheck.config.loader import load
 
-    base = MINIMAL.replace('method = "moving_load"', 'method = "ttbi"') + _CAR_TOML
-    car = load(write_toml(base + _CAR_3D_TOML)).vehicles[-1]
+    base = MINIMAL.replace('method = "moving_load"', 'method = "ttbi"') + CAR_TOML
+    car = load(write_toml(base + CAR_3D_TOML + CAR_3D_OPTIONAL_TOML)).vehicles[-1]
     plain = load(write_toml(base, "plain.toml")).vehicles[-1]
     for a, b in zip(car.matrices(), plain.matrices()):
         np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-9 * np.abs(b).max())
@@ -250,7 +252,7 @@ def test_custom_3d_car_needs_every_3d_key(write_toml):
     from eurocheck.config.loader import load
     from eurocheck.errors import InputError
 
-    text = MINIMAL.replace('method = "moving_load"', 'method = "ttbi"') + _CAR_TOML + 'carbody_roll_inertia = "119328 kg*m^2"\n'
+    text = MINIMAL.replace('method = "moving_load"', 'method = "ttbi"') + CAR_TOML + 'carbody_roll_inertia = "119328 kg*m^2"\n'
     with pytest.raises(InputError) as info:
         load(write_toml(text))
     assert any("primary_height" in p.found for p in info.value.problems)
