@@ -37,3 +37,14 @@ def test_a_worker_never_asked_for_its_pdf_ends_when_closed():
     worker = pdf_worker.start()
     worker.close()
     assert worker._process.returncode is not None
+
+
+def test_a_check_s_value_wraps_before_its_unit_never_inside_it():
+    """The summary table's value and limit cells (fixed columns) may wrap, at the space before the
+    unit: a word joiner follows every solidus, so 'm/s²' has no break opportunity inside it
+    (UAX #14 allows one after '/'). The text reads the same."""
+    from eurocheck.report.render import _environment, whole_units
+
+    assert whole_units("2.20 m/s²") == "2.20 m/\u2060s²" and whole_units("0.00631 mm") == "0.00631 mm"
+    template = _environment().from_string("{{ value|whole_units }}")
+    assert template.render(value="3.50 m/s²").replace("\u2060", "") == "3.50 m/s²"

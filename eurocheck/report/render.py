@@ -16,7 +16,15 @@ def _environment() -> jinja2.Environment:
     # one environment per process: it keeps the compiled templates (the PDF worker compiles them
     # while the analysis runs)
     templates = data_dir("templates")
-    return jinja2.Environment(loader=jinja2.FileSystemLoader(str(templates)), autoescape=jinja2.select_autoescape(["html", "j2"]), undefined=jinja2.StrictUndefined)
+    environment = jinja2.Environment(loader=jinja2.FileSystemLoader(str(templates)), autoescape=jinja2.select_autoescape(["html", "j2"]), undefined=jinja2.StrictUndefined)
+    environment.filters["whole_units"] = whole_units
+    return environment
+
+
+def whole_units(text: str) -> str:
+    """`text` with a word joiner (U+2060) after every solidus: a value that wraps in its table
+    column breaks at the space before its unit, never inside 'm/s²'."""
+    return str(text).replace("/", "/\u2060")
 
 
 def render_html(context: dict, template: str = "report.html.j2") -> str:
