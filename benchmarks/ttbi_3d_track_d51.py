@@ -8,7 +8,9 @@ on one core after compilation.
 Prints the first call's compilation (numba cache misses, from eurocheck.kernels; with --cold the
 kernels compile into an empty NUMBA_CACHE_DIR, else they load from the cache), then best-of-N
 wall and process CPU time per crossing for the track, the rails rigid on the deck (the same
-realisation) and the vertical-plane model on the same ballastless track. At 390 km/h the catalogue
+realisation), the ballasted two-rail track (the 'ballasted' preset, Zhai, Wang & Lin 2004, with
+its lateral values; not D5.1's track: for the cost of its nine rows per node against the slab's
+five) and the vertical-plane model on the same ballastless track. At 390 km/h the catalogue
 HSLM-A3 hunts over the alert-limit track (its linear critical speed is about 205-275 km/h): such a
 crossing is timed to its end and reported as not completed.
 """
@@ -32,7 +34,7 @@ from eurocheck.ttbi.irregularity import PROFILE_CLASSES  # noqa: E402
 from eurocheck.ttbi.model3d import WheelRailSpec, irregularity_grid, setup_3d  # noqa: E402
 from eurocheck.ttbi.rail_irregularity import rail_profiles  # noqa: E402
 from eurocheck.ttbi.simulate import crossing  # noqa: E402
-from eurocheck.ttbi.track import ballastless_d51  # noqa: E402
+from eurocheck.ttbi.track import ballasted_zhai, ballastless_d51  # noqa: E402
 
 def run(setup):
     """One crossing: its result, or the reason it did not complete (timed either way)."""
@@ -64,6 +66,8 @@ def main() -> None:
         "track ballastless, smooth": setup_3d(train, bridge, WheelRailSpec(), None, case.output_points, APPROACH, track=track),
         "track ballastless, alert limit": setup_3d(train, bridge, WheelRailSpec(), profiles, case.output_points, APPROACH, track=track),
         "rails rigid on the deck, alert limit": setup_3d(train, bridge, WheelRailSpec(), profiles, case.output_points, APPROACH),
+        "track ballasted, smooth": setup_3d(train, bridge, WheelRailSpec(), None, case.output_points, APPROACH, track=ballasted_zhai()),
+        "track ballasted, alert limit": setup_3d(train, bridge, WheelRailSpec(), profiles, case.output_points, APPROACH, track=ballasted_zhai()),
     }
     first = setups["track ballastless, smooth"]
     start, cpu = time.perf_counter(), time.process_time()

@@ -67,11 +67,13 @@ STEP_RATIO_3D = 0.8
 #: 1.47e4 for HSLM-A3 (47 us at 10 km/h, 94 us at 20 km/h), 0.9e4 for seed 001's empty gondola car.
 WHEELSET_CREEP_RATE_3D = 1.5e4
 #: The 3D two-rail track (eurocheck/ttbi/track3d.py): rows per track node (two rails, vertical and
-#: lateral, and the slab), and the lateral creep coefficient f22 [N] of its step's rail-damping limit
+#: lateral, and the slab; on ballasted track the half sleepers, ballast blocks and the sleeper's
+#: sway instead of the slab), and the lateral creep coefficient f22 [N] of its step's rail-damping limit
 #: 0.5 m_rail / (c_lateral + f22 / V), which makes slow crossings on the track dear (7 us at 20 km/h,
 #: 62 us at 200 km/h, 93 us at 390 km/h measured on the D5.1 slab track; f22 of about 1.3e7 N
 #: reproduces them [assumed: the order of Kalker's f22 for 60E1 rails and 85 kN wheels]).
 TRACK_ROWS_3D = 5
+TRACK_ROWS_3D_BALLASTED = 9
 #: Operations per node and row of the 3D track per step (its kernel added about 30 us per step to
 #: the D5.1 HSLM-A3 crossing's 40-45 us over 1130 nodes: about 20 per node and row at 4e9 per second).
 STEP_FLOPS_PER_TRACK_NODE_3D = 20.0
@@ -253,7 +255,8 @@ def _ttbi_parts(case: Case, dyn: _Dynamics) -> tuple[list, int, float]:
         if settings.model == "3d":  # two wheels per wheelset, four rail shapes per mode, creep forces
             dt = _rigid_step_3d(dt, speeds) if model is None else _track_step_3d(dt, model, speeds)
             per_step = STEP_FLOPS_PER_WHEELSET_3D * n_wheels + STEP_FLOPS_PER_WHEEL_MODE * 4 * n_wheels * dyn.n_modes + 4 * n_points * dyn.n_modes
-            track_rows, per_track_node = TRACK_ROWS_3D, STEP_FLOPS_PER_TRACK_NODE_3D
+            track_rows = TRACK_ROWS_3D_BALLASTED if model is not None and model.ballasted else TRACK_ROWS_3D
+            per_track_node = STEP_FLOPS_PER_TRACK_NODE_3D
         else:
             per_step = STEP_FLOPS_PER_DOF * n_dofs + STEP_FLOPS_PER_WHEEL_MODE * n_wheels * dyn.n_modes + 2 * n_points * dyn.n_modes
         steps = route / speeds / dt

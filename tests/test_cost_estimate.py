@@ -101,11 +101,12 @@ def test_the_slow_speed_drives_the_estimate(write_toml):
     assert at(100.0) / at(200.0) == pytest.approx(2.0, rel=0.02)
 
 
-def test_the_3d_track_step_follows_the_integrator_s(write_toml):
+@pytest.mark.parametrize("track", ["ballastless", "ballasted"])
+def test_the_3d_track_step_follows_the_integrator_s(write_toml, track):
     """The estimate's step on the 3D two-rail track (cost._track_step_3d) against the step the
     crossing takes (ttbi.track3d.track_time_step_3d and the vehicle's time_step_3d) for the D5.1
-    25 m slab bridge and HSLM-A3 at 20, 200 and 390 km/h: within 35 % (it sets the cost of slow
-    crossings on the track, 10 times that of fast ones)."""
+    25 m slab bridge and HSLM-A3 at 20, 200 and 390 km/h, on the slab track and on the ballasted
+    one: within 35 % (it sets the cost of slow crossings on the track, 10 times that of fast ones)."""
     from eurocheck.bridges.build import build_bridge
     from eurocheck.ttbi import track3d
     from eurocheck.ttbi.crossing3d import time_step_3d
@@ -114,8 +115,8 @@ def test_the_3d_track_step_follows_the_integrator_s(write_toml):
     from eurocheck.ttbi.outputs import track_model
     from eurocheck.ttbi.simulate import crossing_time_step
 
-    text = next(p for p in EXAMPLES if p.name == "d51-slab-25m-3d").joinpath("bridge.toml").read_text().replace('track = "none"', 'track = "ballastless"')
-    case = load(write_toml(text))
+    text = next(p for p in EXAMPLES if p.name == "d51-slab-25m-3d").joinpath("bridge.toml").read_text().replace('track = "none"', f'track = "{track}"')
+    case = load(write_toml(text.replace('type = "ballastless"', f'type = "{track}"')))
     model, vehicle = track_model(case.ttbi.track), case.vehicles[0]
     setup = setup_3d(vehicle, build_bridge(case, case.damping)[0].as_modal(), case.wheel_rail, None, case.output_points, case.ttbi.approach)
     u = static_state_3d(setup.vehicle, setup.contact)

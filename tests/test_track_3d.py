@@ -13,7 +13,7 @@ from eurocheck.bridges.build import build_bridge
 from eurocheck.config.loader import load
 from eurocheck.ttbi.crossing3d import Curve, crossing3d, flat_contact
 from eurocheck.ttbi.errors3d import TTBI3DError
-from eurocheck.ttbi.model3d import Model3DError, WheelRailSpec, setup_3d
+from eurocheck.ttbi.model3d import WheelRailSpec, setup_3d
 from eurocheck.ttbi.outcome3d import crossing_maxima_3d
 from eurocheck.ttbi.simulate import crossing, hertz_constant
 from eurocheck.ttbi.track import RAIL_60E1_LATERAL_I, ballasted_zhai, ballastless_d51
@@ -144,12 +144,10 @@ def test_every_lateral_output_is_zero_for_symmetric_smooth_input(case):
     assert np.abs(r.carbody_lateral).max() < 1e-9
 
 
-def test_ballasted_track_and_a_track_without_lateral_values_are_refused(case):
-    """The 3D track is the ballastless one: ballasted track, or a track without the lateral
-    fastener and rail values, is refused with a message naming what is missing."""
+def test_a_track_without_lateral_values_is_refused(case):
+    """A track without the lateral fastener and rail values is refused with a message naming
+    what is missing (the ballasted track's own refusal: tests/test_track_3d_ballasted.py)."""
     c, bridge, train = case
-    with pytest.raises(Model3DError, match="ballastless two-rail track only"):
-        setup_3d(train, bridge, WheelRailSpec(), None, c.output_points, APPROACH, track=ballasted_zhai())
     bare = dataclasses.replace(ballastless_d51(), lateral_k1=0.0)
     setup = setup_3d(train, bridge, WheelRailSpec(), None, c.output_points, APPROACH)
     with pytest.raises(TTBI3DError, match="lateral fastener"):
@@ -182,25 +180,33 @@ def test_ballastless_track_loads_with_the_3d_model_and_records_its_lateral_value
     assert any(p.key == "ttbi.track.lateral_pad_stiffness_per_rail_seat" and "ttbi.model = '3d'" in p.expected for p in info.value.problems)
 
 
-def test_steady_curving_on_the_two_rail_track_balances_the_unbalanced_centrifugal_force(power_car):
+@pytest.mark.parametrize("track, start_error", [(ballastless_d51(), 0.005), (ballasted_zhai(), 0.05)], ids=["ballastless", "ballasted"])
+def test_steady_curving_on_the_two_rail_track_balances_the_unbalanced_centrifugal_force(power_car, track, start_error):
     """The HSLM-A1 power car of tests/test_curving_3d.py (D5.1, seed 002, Tables 6-10) on a 2000 m
-    right curve with 100 mm cant at 190 km/h (112 mm cant deficiency) on the D5.1 two-rail track,
-    no bridge: the sum of the wheels' lateral forces equals -m a_u within 1 % and the load transfer
-    between the rails 2 a_u sum m_b h_b / s within 1.5 % (the quasi-static closed forms of that
-    module's docstring, Iwnicki (ed., 2006) ch. 8 [verify chapter]), as on rigid rails: the
-    rails' flexibility does not change the statics. The start on the deflected rails (the vehicle
-    re-seated on both rails' own lateral and vertical deflections) gives the first wheelset's
-    lateral force within 1 % of its mean over the run's last 0.25 s, and its spread over the first
-    0.05 s under twice the steady spread of the fasteners passing (about 3 % there)."""
+    right curve with 100 mm cant at 190 km/h (112 mm cant deficiency) on the D5.1 two-rail track
+    and on the ballasted one (whose sleepers sway on the ballast), no bridge: the sum of the
+    wheels' lateral forces equals -m a_u within 1 % and the load transfer between the rails
+    2 a_u sum m_b h_b / s within 1.5 % (the quasi-static closed forms of that module's docstring,
+    Iwnicki (ed., 2006) ch. 8 [verify chapter]), as on rigid rails: the rails' flexibility does
+    not change the statics.
+
+    The start on the deflected rails (the vehicle re-seated on both rails' own lateral and
+    vertical deflections, carried along with their inertia and damping) against a run started
+    30 m earlier, at the same places (the same fasteners passing): the first wheelset's lateral
+    force at the start within 0.5 % on the slab track, within 5 % on the ballasted one (measured
+    0.07 % and 4.1 %: track3d.static_track_3d), and within 1.5 % of it from 0.1 s on."""
     car, vehicle, contact, b0 = power_car
     speed = 190 / 3.6
-    result = crossing3d(no_bridge(), vehicle, contact, speed, [0.5], approach=10.0, duration=0.5, curve=Curve(2000.0, CANT), track=ballastless_d51())
+    result = crossing3d(no_bridge(), vehicle, contact, speed, [0.5], approach=10.0, duration=0.5, curve=Curve(2000.0, CANT), track=track)
     tail = result.time > result.time[-1] - 0.25
     mass = sum(b.mass for b in car.bodies)
     a_u = unbalanced(2000.0, speed, b0)
     assert result.Y[:, tail].sum(axis=0).mean() == pytest.approx(-mass * a_u, rel=0.01)
     transfer = (result.Q[0::2] - result.Q[1::2])[:, tail].sum(axis=0).mean()
     assert transfer == pytest.approx(2 * a_u * sum(b.mass * b.cg_height for b in car.bodies) / (2 * b0), rel=0.015)
+    earlier = crossing3d(no_bridge(), vehicle, contact, speed, [0.5], approach=40.0, duration=1.1, curve=Curve(2000.0, CANT), track=track)
     first = result.Y[0] + result.Y[1]
-    assert first[0] == pytest.approx(first[tail].mean(), rel=0.01)
-    assert np.ptp(first[result.time < 0.05]) < 2.0 * np.ptp(first[tail])  # the tail's: the fasteners passing, about 3 %
+    steady = np.interp(result.time + 30.0 / speed, earlier.time, earlier.Y[0] + earlier.Y[1])
+    assert first[0] == pytest.approx(steady[0], rel=start_error)
+    later = (result.time >= 0.1) & (result.time <= 0.45)
+    assert np.abs(first[later] - steady[later]).max() < 0.015 * abs(steady[0])

@@ -39,7 +39,7 @@ def _cli(path) -> str:
 
 # (bridge.toml text, key, a part of expected, a part of found)
 CLI_CASES = [
-    (TTBI_3D + 'track = "ballasted"\n', "ttbi.track", "the ballasted two-rail track is not built in 3D yet", "'ballasted'"),
+    (TTBI_3D + '[ttbi.track]\nballast_lateral_stiffness_per_support = "-5 MN/m"\n', "ttbi.track.ballast_lateral_stiffness_per_support", "a spring stiffness between 1 kN/m and 100 GN/m", "'-5 MN/m' (= -5000 kN/m)"),
     (TTBI_3D + 'contact = "rigid"\n', "ttbi.contact", "'hertz' with model = '3d'", "'rigid'"),
     (TTBI_3D.replace('use = ["HSLM-A1"]', 'use = ["Eurostar-coaches-8"]'), "trains.use[0]", "HSLM-A1 ... HSLM-A10, Gondola-18-100-empty-23, or [[ttbi.cars]] with the 3D keys", "'Eurostar-coaches-8', a vertical-plane vehicle"),
     (TTBI_3D.replace(*NO_TRAINS) + SPRUNG_MASS, "ttbi.vehicles[0]", "3D vehicles for model = '3d'", "a sprung-mass train"),

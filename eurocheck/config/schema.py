@@ -372,6 +372,8 @@ class TrackInput(_Section):
     lateral_pad_stiffness_per_rail_seat: Optional[_TrackStiffness] = None
     lateral_pad_damping_per_support: Optional[_TrackDamping] = None
     lateral_pad_damping_per_rail_seat: Optional[_TrackDamping] = None
+    ballast_lateral_stiffness_per_support: Optional[_TrackStiffness] = None  # the 3D model's ballasted track: the sleeper's sway
+    ballast_lateral_damping_per_support: Optional[_TrackDamping] = None
     ballast_on_deck: Optional[Literal["sprung", "with_deck"]] = None
     approach_slab_length: Optional[_quantity(units.LENGTH, "an approach slab length", "0 m", "1 km", "5 m")] = None
     approach_slab_mass_per_length: Optional[_quantity(units.MASS_PER_LENGTH, "a mass per length of the approach slab", "0 kg/m", "500 t/m", "2 t/m")] = None

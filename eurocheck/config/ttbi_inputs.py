@@ -36,6 +36,11 @@ _TRACK_NOTES = {
 _TRACK_NOTES_3D = {
     "none": "two rails rigid on the deck, rigid ground before and after the deck",
     "ballastless": "two rails, each on vertical and lateral fasteners at 0.588 m on the slab (D5.1): on the deck the slab moves with it, off it the slab rests on the subgrade (laterally rigid ground [assumed])",
+    "ballasted": (
+        "two rails, each on vertical pads (Zhai, Wang & Lin 2004) and lateral fasteners (1.5e7 N/m, 5.0e4 N s/m per rail seat: Hindawi Adv. Civ. Eng. 2021, 8847633, Table 2 [verify]) "
+        "on sleepers at 0.6 m, each sleeper rigid in bounce, roll and sway, on a ballast block under each rail seat and the sub-ballast; the sleeper's lateral support by the ballast "
+        "50 MN/m and 40 kN s/m per sleeper [assumed: no source found; a [ttbi.track] table on the 'ballasted' preset sets them: ballast_lateral_stiffness_per_support, ballast_lateral_damping_per_support]"
+    ),
 }
 
 
@@ -121,11 +126,7 @@ def _resolve_curve(ctx: InputContext, ttbi: schema.TTBI, line_radius: float | No
 
 
 def _check_3d(ctx: InputContext, ttbi: schema.TTBI, named: list, sprung: list, use: list) -> None:
-    """What model = '3d' cannot run yet: a ballasted track, rigid contact, vertical-plane vehicles."""
-    preset = ttbi.track.preset if isinstance(ttbi.track, schema.TrackInput) else ttbi.track
-    if preset == "ballasted":
-        found = "a [ttbi.track] table on the 'ballasted' preset" if isinstance(ttbi.track, schema.TrackInput) else "'ballasted'"
-        ctx.problem("ttbi.track", "'none' (rails rigid on the deck) or 'ballastless' (two rails on their own fasteners on the slab) with model = '3d' (the ballasted two-rail track is not built in 3D yet)", found)
+    """What model = '3d' cannot run yet: rigid contact, vertical-plane vehicles."""
     if ttbi.contact == "rigid":
         ctx.problem("ttbi.contact", "'hertz' with model = '3d' (Hertz normal and creep forces at each wheel; rigid contact is the vertical model's validation case)", "'rigid'")
     if ttbi.irregularity == "file":

@@ -1,21 +1,33 @@
 """Compiled 3D crossing on the two-rail track (see `eurocheck.ttbi.track3d`): the vehicles and the
-wheel-rail contact of `_kernel3d`, the rails and the slab of `_track_kernel` (Hermite chains with
-statically condensed rotations, Zhai's explicit step), the bridge's exact modal step.
+wheel-rail contact of `_kernel3d`, the rails, the slab and the sleepers of `_track_kernel` (Hermite
+chains with statically condensed rotations, Zhai's explicit step), the bridge's exact modal step.
 
-Track DOFs, one flat array `w` of 5 n values (n rail nodes x0 + j s): rows of n, R_Z_LEFT .. SLAB:
-vertical left rail, vertical right rail, lateral left rail, lateral right rail (z down, y right
-positive, the frame of `_kernel3d`), vertical slab. Each rail row is a beam on its fasteners
-(vertical k_v, c_v; lateral k_l, c_l). On the deck the fastener's base is the deck at that rail
-(the four rail shapes at the node) and the fastener forces are the bridge's modal loads; off the
-deck the vertical fasteners of both rails stand on the slab (a beam on the subgrade k_s, c_s), the
-lateral ones on rigid ground. The slab's deck nodes move with the deck (the mean of the two rails'
-vertical shapes), as in the vertical model.
+Track DOFs, one flat array `w` of rows x n values (n rail nodes x0 + j s), z down, y right
+positive (the frame of `_kernel3d`). The first four rows: vertical left rail, vertical right rail,
+lateral left rail, lateral right rail (R_Z_LEFT .. R_Y_RIGHT), each a beam on its fasteners
+(vertical k_v, c_v; lateral k_l, c_l). Then the supports:
+
+- ballastless (SLAB_ROWS = 5): the vertical slab (SLAB). Off the deck the vertical fasteners of
+  both rails stand on it (a beam on the subgrade k_s, c_s), the lateral ones on rigid ground; on
+  the deck the fasteners' base is the deck at their rail (the four rail shapes at the node), and
+  the slab's deck nodes move with the deck (the mean of the two rails' vertical shapes), as in
+  the vertical model.
+- ballasted (BALLASTED_ROWS = 9): under each rail seat half the sleeper (SLEEPER_LEFT,
+  SLEEPER_RIGHT: the rigid sleeper's bounce and roll), on the ballast k_b, c_b, a ballast block
+  (BALLAST_LEFT, BALLAST_RIGHT) on the sub-ballast k_s, c_s; the sleeper's lateral motion
+  (SLEEPER_LATERAL), on which both rails' lateral fasteners stand, on the ballast's lateral
+  k_bl, c_bl. The ground under the sub-ballast and the sleeper's lateral support is rigid off the
+  deck and the deck at the rail (laterally: the mean of the two rails' shapes) on it; ballast that
+  moves with the deck (`rigid_ballast`) is set to the deck at its rail, and its ballast springs
+  join the sleepers to the deck.
+
+On the deck the forces of the lowest springs are the bridge's modal loads.
 
 Per wheel: the rail's z and y at the wheel by Hermite interpolation of its rail's nodal deflections
 and (last solved) rotations, plus the irregularities; the rail's lateral velocity in the creepages
 linear between the nodes; the wheel's Q and Y onto its rail's nodes as work-equivalent forces and
-moments. The modal load (the fasteners' forces on the deck nodes) is taken at the step's midpoint
-(1.5 f - 0.5 f-) and held over the step, as `_track_kernel.integrate_track` does.
+moments. The modal load is taken at the step's midpoint (1.5 f - 0.5 f-) and held over the step,
+as `_track_kernel.integrate_track` does.
 """
 
 from __future__ import annotations
@@ -29,21 +41,30 @@ from eurocheck.ttbi._kernel import _dot, midstep_load, modal_step, zhai_step
 from eurocheck.ttbi._kernel3d import RIGHT, Y_LEFT, Z_LEFT, _callee, _channels, _csr_force, _deck_points, _rails_at, _take_wheel_forces, _value, _wheel_contact
 from eurocheck.ttbi._track_kernel import beam_forces, hermite, two_beam_forces
 
-R_Z_LEFT, R_Z_RIGHT, R_Y_LEFT, R_Y_RIGHT, SLAB = 0, 1, 2, 3, 4
+R_Z_LEFT, R_Z_RIGHT, R_Y_LEFT, R_Y_RIGHT = 0, 1, 2, 3
+SLAB = 4  # ballastless
+SLEEPER_LEFT, SLEEPER_RIGHT, BALLAST_LEFT, BALLAST_RIGHT, SLEEPER_LATERAL = 4, 5, 6, 7, 8  # ballasted
+SLAB_ROWS, BALLASTED_ROWS = 5, 9
 
 
 @_callee
-def _deck_bases(q, qd, node_phi, first, lateral, base, base_rate, w, wd, n):
-    """The deck under the rails at the deck nodes first .. first + n_on - 1 (base (4, n)), and the
-    slab's deck nodes set to the mean of the two rails' vertical displacements."""
+def _deck_bases(q, qd, node_phi, first, lateral, ballasted, rigid_ballast, base, base_rate, w, wd, n):
+    """The deck under the rails at the deck nodes first .. first + n_on - 1 (base (4, n)); the
+    slab's deck nodes set to the mean of the two rails' vertical displacements, or the ballast
+    that moves with the deck to the deck at its rail."""
     rows = 4 if lateral else 2
     for k in range(node_phi.shape[0]):
         j = first + k
         for c in range(rows):
             base[c, j] = _dot(node_phi[k, c], q)
             base_rate[c, j] = _dot(node_phi[k, c], qd)
-        w[SLAB * n + j] = 0.5 * (base[0, j] + base[1, j])
-        wd[SLAB * n + j] = 0.5 * (base_rate[0, j] + base_rate[1, j])
+        if not ballasted:
+            w[SLAB * n + j] = 0.5 * (base[0, j] + base[1, j])
+            wd[SLAB * n + j] = 0.5 * (base_rate[0, j] + base_rate[1, j])
+        elif rigid_ballast[j]:
+            for i in range(2):
+                w[(BALLAST_LEFT + i) * n + j] = base[i, j]
+                wd[(BALLAST_LEFT + i) * n + j] = base_rate[i, j]
 
 
 @_callee
@@ -89,9 +110,9 @@ def _rail_contact(front, speed, u, ud, force_v, ws_offset, ws_dof, b0, r0, irr, 
 
 
 @_callee
-def _fasteners(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, k_v, c_v, k_l, c_l, k_s, c_s, n, modal):
-    """Fastener forces on the rails and, off the deck, on the slab (and the subgrade under it);
-    on the deck the fasteners' forces are the modal load (modal, zeroed here)."""
+def _slab_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, k_v, c_v, k_l, c_l, k_s, c_s, n, modal):
+    """Ballastless: fastener forces on the rails and, off the deck, on the slab (and the subgrade
+    under it); on the deck the fasteners' forces are the modal load (modal, zeroed here)."""
     for m in range(modal.size):
         modal[m] = 0.0
     for j in range(n):
@@ -118,6 +139,44 @@ def _fasteners(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, late
             force_r[slab] -= k_s[j] * w[slab] + c_s[j] * wd[slab]
 
 
+@_callee
+def _ballasted_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, k_v, c_v, k_l, c_l,
+                        k_b, c_b, k_s, c_s, k_bl, c_bl, rigid_ballast, n, modal):  # fmt: skip
+    """Ballasted: the fastener, ballast and sub-ballast forces under each rail seat and the
+    sleeper's lateral support (module docstring); on the deck the forces of the lowest springs
+    (the ballast springs where the ballast moves with the deck) are the modal load (modal, zeroed here)."""
+    for m in range(modal.size):
+        modal[m] = 0.0
+    for j in range(n):
+        on = on_bridge[j]
+        sy = SLEEPER_LATERAL * n + j
+        for i in range(2):
+            vz, vy = (R_Z_LEFT + i) * n + j, (R_Y_LEFT + i) * n + j
+            sz, bz = (SLEEPER_LEFT + i) * n + j, (BALLAST_LEFT + i) * n + j
+            pad_v = k_v[j] * (w[vz] - w[sz]) + c_v[j] * (wd[vz] - wd[sz])
+            pad_l = k_l[j] * (w[vy] - w[sy]) + c_l[j] * (wd[vy] - wd[sy])
+            ballast = k_b[j] * (w[sz] - w[bz]) + c_b[j] * (wd[sz] - wd[bz])
+            zb, zbd = (base[i, j], base_rate[i, j]) if on else (0.0, 0.0)
+            bottom = k_s[j] * (w[bz] - zb) + c_s[j] * (wd[bz] - zbd)
+            force_r[vz] -= pad_v
+            force_r[vy] -= pad_l
+            force_r[sz] += pad_v - ballast
+            force_r[sy] += pad_l
+            force_r[bz] += ballast - bottom  # never read where the ballast moves with the deck
+            if on:
+                load = ballast if rigid_ballast[j] else bottom
+                phi = node_phi[j - first]
+                for m in range(modal.size):
+                    modal[m] += load * phi[i, m]
+        yb, ybd = (0.5 * (base[2, j] + base[3, j]), 0.5 * (base_rate[2, j] + base_rate[3, j])) if (on and lateral) else (0.0, 0.0)
+        side = k_bl[j] * (w[sy] - yb) + c_bl[j] * (wd[sy] - ybd)
+        force_r[sy] -= side
+        if on and lateral:
+            phi = node_phi[j - first]
+            for m in range(modal.size):
+                modal[m] += side * 0.5 * (phi[2, m] + phi[3, m])
+
+
 @numba.njit(cache=True)
 def integrate3d_track(
     omega, zeta, propagator, deck_length, lateral,
@@ -128,16 +187,19 @@ def integrate3d_track(
     speed, x_front0, dt, n_steps, out_every,
     point_v, point_l, channel_dof, channel_coef,
     x0, spacing, reciprocal, upper, inverse_rail_mass, EI_vertical, EI_lateral, k_v, c_v, k_l, c_l,
-    inverse_slab_mass, EI_slab, k_s, c_s, on_bridge, first, node_phi,
+    ballasted, inverse_support_mass, EI_slab, k_s, c_s, k_b, c_b, k_bl, c_bl, rigid_ballast, on_bridge, first, node_phi,
     q, qd, u, ud, w, wd, theta,
 ):  # fmt: skip
-    """Integrate from the given state (modified in place; theta (5 n) the rails' static rotations
-    at the start). Per node j: rail mass reciprocals, fastener k_v, c_v (vertical, one rail), k_l,
-    c_l (lateral, one rail), slab mass reciprocal (0 on the deck) and subgrade k_s, c_s; node_phi
-    (n_on, 4, n_modes): the four rail shapes at the deck nodes first .. first + n_on - 1. Returns
-    what `_kernel3d.integrate3d` returns."""
+    """Integrate from the given state (modified in place; theta (rows n) the rails' static
+    rotations at the start). Per node j: rail mass reciprocals, fastener k_v, c_v (vertical, one
+    rail), k_l, c_l (lateral, one rail); inverse_support_mass (rows - 4, n): the reciprocal masses
+    of the support rows (0 where a mass moves with the deck); the supports' springs (module
+    docstring: k_s, c_s the lowest; k_b, c_b, k_bl, c_bl ballasted only); node_phi (n_on, 4,
+    n_modes): the four rail shapes at the deck nodes first .. first + n_on - 1. Returns what
+    `_kernel3d.integrate3d` returns."""
     n_m, n_v, n_ws = omega.size, mass.size, ws_offset.size
     n = on_bridge.size
+    n_track = w.size
     n_wh = 2 * n_ws
     n_out = n_steps // out_every + 1
     t_out = np.zeros(n_out)
@@ -148,7 +210,7 @@ def integrate3d_track(
     ch_out = np.zeros((channel_dof.shape[0], n_out))
     flange_count, lift_count = np.zeros(n_wh, dtype=np.int64), np.zeros(n_wh, dtype=np.int64)
     qdd, udd, udd_prev, force_v = np.zeros(n_m), np.zeros(n_v), np.zeros(n_v), np.zeros(n_v)
-    wdd, wdd_prev, force_r, moments = np.zeros(5 * n), np.zeros(5 * n), np.zeros(5 * n), np.zeros(5 * n)
+    wdd, wdd_prev, force_r, moments = np.zeros(n_track), np.zeros(n_track), np.zeros(n_track), np.zeros(n_track)
     no_moments, work_a, work_b = np.zeros(n), np.zeros(n), np.zeros(n)
     base, base_rate = np.zeros((4, n)), np.zeros((4, n))
     Q, Y = np.zeros(n_wh), np.zeros(n_wh)
@@ -160,12 +222,12 @@ def integrate3d_track(
     for step in range(n_steps + 1):
         t = step * dt
         front = x_front0 + speed * t
-        _deck_bases(q, qd, node_phi, first, lateral, base, base_rate, w, wd, n)
+        _deck_bases(q, qd, node_phi, first, lateral, ballasted, rigid_ballast, base, base_rate, w, wd, n)
         for i in range(n_v):
             force_v[i] = gravity[i]
         _csr_force(k_indptr, k_indices, k_data, u, force_v)
         _csr_force(c_indptr, c_indices, c_data, ud, force_v)
-        for i in range(5 * n):
+        for i in range(n_track):
             force_r[i] = 0.0
             moments[i] = 0.0
         _rail_contact(front, speed, u, ud, force_v, ws_offset, ws_dof, b0, r0, irr, irr_x0, irr_dx,
@@ -182,16 +244,22 @@ def integrate3d_track(
             two_beam_forces(w[a * n : (a + 1) * n], w[b * n : (b + 1) * n], spacing, EI, EI, reciprocal, upper,
                             moments[a * n : (a + 1) * n], moments[b * n : (b + 1) * n], theta[a * n : (a + 1) * n], theta[b * n : (b + 1) * n],
                             work_a, work_b, force_r[a * n : (a + 1) * n], force_r[b * n : (b + 1) * n])  # fmt: skip
-        if EI_slab > 0.0:
-            beam_forces(w[SLAB * n :], spacing, EI_slab, reciprocal, upper, no_moments, theta[SLAB * n :], work_a, force_r[SLAB * n :])
-        _fasteners(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, k_v, c_v, k_l, c_l, k_s, c_s, n, modal)
+        if ballasted:
+            _ballasted_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, k_v, c_v, k_l, c_l,
+                                k_b, c_b, k_s, c_s, k_bl, c_bl, rigid_ballast, n, modal)  # fmt: skip
+        else:
+            if EI_slab > 0.0:
+                a, b = SLAB * n, (SLAB + 1) * n
+                beam_forces(w[a:b], spacing, EI_slab, reciprocal, upper, no_moments, theta[a:b], work_a, force_r[a:b])
+            _slab_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, k_v, c_v, k_l, c_l, k_s, c_s, n, modal)
         for i in range(n_v):
             udd[i] = force_v[i] / mass[i]
         for r in range(4):
             for j in range(n):
                 wdd[r * n + j] = force_r[r * n + j] * inverse_rail_mass[j]
-        for j in range(n):  # zero on the deck: the slab's deck nodes are set from the modes
-            wdd[SLAB * n + j] = force_r[SLAB * n + j] * inverse_slab_mass[j]
+        for r in range(inverse_support_mass.shape[0]):  # zero where a mass moves with the deck: set from the modes
+            for j in range(n):
+                wdd[(4 + r) * n + j] = force_r[(4 + r) * n + j] * inverse_support_mass[r, j]
         if step % out_every == 0 and k_out < n_out:
             for m in range(n_m):  # the modal accelerations are output only
                 qdd[m] = modal[m] - 2.0 * zeta[m] * omega[m] * qd[m] - omega[m] * omega[m] * q[m]

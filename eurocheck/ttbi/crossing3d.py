@@ -4,8 +4,9 @@ wheel-rail contact with creep (the compiled kernel and its frame and signs: `_ke
 Inputs are plain arrays (frozen dataclasses below): a modal bridge with four rail shapes, a
 linear multibody vehicle (diagonal mass, CSR stiffness and damping, gravity and preload vector),
 contact tables per wheel side, irregularities per rail. "Track none": the rails sit rigidly on
-the deck, on rigid ground off it; a ballastless `TrackModel` (`track`) runs each rail as its own
-beam on vertical and lateral fasteners over the slab (`track3d`, kernel `_track_kernel3d`). The
+the deck, on rigid ground off it; a `TrackModel` (`track`) runs each rail as its own beam on
+vertical and lateral fasteners over the slab or on sleepers and ballast (`track3d`, kernel
+`_track_kernel3d`). The
 vertical-plane vehicle is the 3D vehicle with its lateral, roll and yaw freedoms absent
 (`from_vertical`).
 
@@ -316,8 +317,8 @@ def crossing3d(
     `initial_state` overrides it); static_Q (Q0 of the unloading) stays the level, straight
     track's. A curve of infinite radius takes the straight-track path unchanged.
 
-    `track`: a ballastless `TrackModel` run as the two-rail track of `track3d` (each rail on its
-    own vertical and lateral fasteners, the slab under them); None: the rails rigid on the deck
+    `track`: a `TrackModel` run as the two-rail track of `track3d` (each rail on its own vertical
+    and lateral fasteners, the slab or the sleepers under them); None: the rails rigid on the deck
     and on rigid ground off it. On the track the run starts from the static deflection under the
     wheels' forces at rest (`track3d.static_track_3d`; `initial_state` sets the vehicle's state
     before it is moved onto the rails) and the step is also the track's (`track3d.track_time_step_3d`).
@@ -389,14 +390,14 @@ def _result(out, vehicle, contact, speed, x_front0, Q0, dt, u) -> Crossing3DResu
 def _crossing_on_track(bridge, vehicle, contact, speed, points, irregularities, approach, time_step, out_every, duration, u, ud, Q0, gravity, curvature, model, reseat, moving_start) -> Crossing3DResult:
     """crossing3d on the two-rail track (`track3d`): the track, its static deflection, the start
     state on it, the step, the compiled kernel `_track_kernel3d.integrate3d_track`."""
-    from eurocheck.ttbi import _track_kernel3d, track3d
+    from eurocheck.ttbi import _track_kernel3d, track3d, track3d_start
 
     x_front0 = -approach
     route = 2 * approach + bridge.deck_length + vehicle.length
     track = track3d.track_3d(model, x_front0 - vehicle.length - track3d.TRACK_MARGIN, x_front0 + route + track3d.TRACK_MARGIN, bridge.deck_length)
     wheel_x = x_front0 - vehicle.wheelset_offsets
     try:
-        u, w, theta = track3d.start_on_track(vehicle, contact, track, wheel_x, np.asarray(gravity, dtype=float), u, speed, curvature, reseat, moving_start)
+        u, w, theta = track3d_start.start_on_track(vehicle, contact, track, wheel_x, np.asarray(gravity, dtype=float), u, speed, curvature, reseat, moving_start)
     except (TTBI3DError, np.linalg.LinAlgError) as exc:
         if curvature == 0.0:
             raise

@@ -96,7 +96,7 @@ class Setup3D:
     pivot_offsets: np.ndarray
     sigmas: tuple = ()  # the realisation's ComponentSigma (measured next to target), () for smooth track
     curve: Curve | None = None  # a constant curve with cant over the whole model; None: straight
-    #: the two-rail track (a ballastless TrackModel, eurocheck.ttbi.track3d); None: rails rigid on the deck
+    #: the two-rail track (a TrackModel run by eurocheck.ttbi.track3d); None: rails rigid on the deck
     track: TrackModel | None = None
 
 
@@ -218,7 +218,7 @@ def setup_3d(train: VehicleTrain, bridge: ModalBridge, spec: WheelRailSpec, prof
              curve: Curve | None = None, track: TrackModel | None = None) -> Setup3D:  # fmt: skip
     """The 3D crossing's inputs: see the module docstring. `curve`: a constant curve with cant
     over the whole model (crossing3d.Curve; its cant below the rail-centre distance 2 b0).
-    `track`: a ballastless TrackModel run as the two-rail track (track3d; refused otherwise), None
+    `track`: a TrackModel run as the two-rail track (track3d; refused where it lacks a value), None
     for rails rigid on the deck."""
     r0 = wheel_radius(train)
     contact = contact_tables(spec, r0)

@@ -8,7 +8,7 @@ import numpy as np
 from eurocheck.ttbi.processing import maxima
 from eurocheck.ttbi.simulate import crossing
 from eurocheck.ttbi.sweep import GOVERNED_SAFETY, history_of
-from eurocheck.ttbi.track import TRACK_MODELS, user_track
+from eurocheck.ttbi.track import BALLAST_LATERAL_C, BALLAST_LATERAL_K, TRACK_MODELS, user_track
 
 
 def track_model(spec):
@@ -253,7 +253,19 @@ def _rails_3d(spec) -> str:
         f"two rails on track {track_label(spec)}, each rail its own Hermite beam (EI {model.rail_bending_stiffness / 2e6:.4g} MN m2 vertical, "
         f"{model.rail_lateral_bending_stiffness / 2e6:.4g} MN m2 lateral) on fasteners every {model.spacing:g} m "
         f"(vertical {model.k1 / 2e6:.4g} MN/m, {model.c1 / 2e3:.4g} kN s/m; lateral {model.lateral_k1 / 2e6:.4g} MN/m, {model.lateral_c1 / 2e3:.4g} kN s/m per rail seat) "
-        "on the slab: on the deck the slab moves with the deck, off it the slab rests on the subgrade vertically and the fasteners on rigid ground laterally [assumed]"
+        + (_ballast_3d(model) if model.ballasted else
+           "on the slab: on the deck the slab moves with the deck, off it the slab rests on the subgrade vertically and the fasteners on rigid ground laterally [assumed]")
+    )  # fmt: skip
+
+
+def _ballast_3d(model) -> str:
+    """The ballasted two-rail track's supports, for the 3D note."""
+    on_deck = "the ballast moves with the deck" if model.ballast_moves_with_deck else "the ballast blocks rest on the deck on the sub-ballast springs"
+    return (
+        f"on sleepers (rigid in bounce, roll and sway; half of each, {model.m2 / 2:.4g} kg, under each rail seat) on a ballast block under each rail seat "
+        f"({model.k2 / 2e6:.4g} MN/m, {model.m3 / 2:.4g} kg, sub-ballast {model.k3 / 2e6:.4g} MN/m); the sleeper's lateral support "
+        f"{model.ballast_lateral_k / 1e6:.4g} MN/m, {model.ballast_lateral_c / 1e3:.4g} kN s/m per sleeper"
+        f"{' [assumed]' if (model.ballast_lateral_k, model.ballast_lateral_c) == (BALLAST_LATERAL_K, BALLAST_LATERAL_C) else ''}; on the deck {on_deck}, off it the ground is rigid"
     )
 
 

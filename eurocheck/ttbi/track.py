@@ -56,6 +56,9 @@ class TrackModel:
     rail_lateral_bending_stiffness: float = 0.0  # [N m2], both rails, about the rails' vertical axes
     lateral_k1: float = 0.0  # lateral (transversal) fastener stiffness [N/m]
     lateral_c1: float = 0.0  # [N s/m]
+    #: ballasted track in 3D: the sleeper's lateral support by the ballast, per sleeper [N/m], [N s/m]
+    ballast_lateral_k: float = 0.0
+    ballast_lateral_c: float = 0.0
 
     @property
     def ballasted(self) -> bool:
@@ -71,17 +74,37 @@ class TrackModel:
         return self.rail_mass + sleepers + ballast
 
 
+#: Second moment of area about the vertical axis of the 60 kg/m rail of the table that gives
+#: Zhai's rail values (E 2.059e11 Pa, 60.64 kg/m, I_y 3.217e-5 m4): I_z = 5.24e-6 m4, Hindawi Adv.
+#: Civ. Eng. 2021, 8847633, Table 2 [public, verify]. The ballasted preset's lateral bending in 3D.
+RAIL_60KG_LATERAL_I = 5.24e-6
+
+#: The sleeper's lateral support by the ballast in the ballasted preset for the 3D model, per
+#: sleeper [N/m], [N s/m] [assumed]: neither the seeds nor a public table found here give them, so
+#: they are listed as assumed defaults in every run that uses them and a user value replaces them
+#: (ballast_lateral_stiffness_per_support, ballast_lateral_damping_per_support). The lateral
+#: results on ballasted track depend on them.
+BALLAST_LATERAL_K = 50e6
+BALLAST_LATERAL_C = 40e3
+
+
 def ballasted_zhai() -> TrackModel:
     """Ballasted track, Zhai, Wang & Lin (2004) via shared/domain/models.md [public]: rail 2 x 60.64
     kg/m, E 2.059e11 Pa, I 2 x 3.217e-5 m4; pads 6.5e7 N/m, 7.5e4 N s/m; sleepers 2 x 125.5 kg at
     0.6 m; ballast 531.4 kg per sleeper, 137.75e6 N/m, 5.88e4 N s/m; sub-ballast 77.5e6 N/m,
     3.115e4 N s/m. Per-rail (half-track) values doubled for the whole track [verify]; on the deck
-    the ballast rests on the deck with the sub-ballast values [verify]."""
+    the ballast rests on the deck with the sub-ballast values [verify]. For the 3D model: the rail's
+    lateral bending 2.059e11 Pa x RAIL_60KG_LATERAL_I and lateral fasteners 1.5e7 N/m, 5.0e4 N s/m
+    per rail seat (both doubled), from the table of a 60 kg/m rail on fasteners in Hindawi Adv. Civ.
+    Eng. 2021, 8847633, Table 2 [public, verify: that table's track is a slab track]; the sleeper's
+    lateral support BALLAST_LATERAL_K, BALLAST_LATERAL_C [assumed]."""
     return TrackModel(
         "ballasted", 0.6, 2 * 2.059e11 * 3.217e-5, 2 * 60.64,
         2 * 6.5e7, 2 * 7.5e4, 2 * 125.5, 0.0,
         2 * 137.75e6, 2 * 5.88e4, 2 * 531.4, 2 * 77.5e6, 2 * 3.115e4, False,
         "Zhai, Wang & Lin (2004) via shared/domain/models.md [public; whole-track doubling verify]",
+        rail_lateral_bending_stiffness=2 * 2.059e11 * RAIL_60KG_LATERAL_I, lateral_k1=2 * 1.5e7, lateral_c1=2 * 5.0e4,
+        ballast_lateral_k=BALLAST_LATERAL_K, ballast_lateral_c=BALLAST_LATERAL_C,
     )  # fmt: skip
 
 
@@ -124,6 +147,11 @@ PRESET_SOURCES = {
         "subballast_stiffness": "Zhai, Wang & Lin (2004): 77.5e6 N/m per rail seat, doubled [verify]",
         "subballast_damping": "Zhai, Wang & Lin (2004): 3.115e4 N s/m per rail seat, doubled [verify]",
         "ballast_on_deck": "eurocheck preset: the ballast mass rests on the deck on the sub-ballast springs [verify]",
+        "rail_lateral_bending_stiffness": "60 kg/m rail about its vertical axis, I_z = 5.24e-6 m4, E 2.059e11 Pa (Hindawi Adv. Civ. Eng. 2021, 8847633, Table 2) [public, verify], two rails",
+        "lateral_pad_stiffness": "1.5e7 N/m per rail seat (Hindawi Adv. Civ. Eng. 2021, 8847633, Table 2: fasteners of a slab track) [public, verify], doubled",
+        "lateral_pad_damping": "5.0e4 N s/m per rail seat (Hindawi Adv. Civ. Eng. 2021, 8847633, Table 2: fasteners of a slab track) [public, verify], doubled",
+        "ballast_lateral_stiffness": "50 MN/m per sleeper [assumed: no source found; give the track's value]",
+        "ballast_lateral_damping": "40 kN s/m per sleeper [assumed: no source found; give the track's value]",
     },
     "ballastless": {
         "support_spacing": "D5.1 (seed 002) Table 3: fasteners every 0.588 m",
@@ -194,9 +222,11 @@ TRACK_KEYS = (
     TrackKey("slab_bending_stiffness", "slab_bending_stiffness", "MN*m^2", 1e6, "", "", _SLAB, "slab bending stiffness EI"),
     TrackKey("subgrade_stiffness", "k2", "MN/m", 1e6, "per_support", "", _SLAB, "subgrade stiffness under the slab per support (embankments)"),
     TrackKey("subgrade_damping", "c2", "kN*s/m", 1e3, "per_support", "", _SLAB, "subgrade damping under the slab per support"),
-    TrackKey("rail_lateral_bending_stiffness", "rail_lateral_bending_stiffness", "MN*m^2", 1e6, "per_track", "per_rail", _SLAB, "rail bending stiffness about the rail's vertical axis (lateral bending, 3D model)", three_d=True),
-    TrackKey("lateral_pad_stiffness", "lateral_k1", "MN/m", 1e6, "per_support", "per_rail_seat", _SLAB, "lateral (transversal) fastener stiffness (3D model)", three_d=True),
-    TrackKey("lateral_pad_damping", "lateral_c1", "kN*s/m", 1e3, "per_support", "per_rail_seat", _SLAB, "lateral (transversal) fastener damping (3D model)", three_d=True),
+    TrackKey("rail_lateral_bending_stiffness", "rail_lateral_bending_stiffness", "MN*m^2", 1e6, "per_track", "per_rail", _BOTH, "rail bending stiffness about the rail's vertical axis (lateral bending, 3D model)", three_d=True),
+    TrackKey("lateral_pad_stiffness", "lateral_k1", "MN/m", 1e6, "per_support", "per_rail_seat", _BOTH, "lateral (transversal) fastener stiffness (3D model)", three_d=True),
+    TrackKey("lateral_pad_damping", "lateral_c1", "kN*s/m", 1e3, "per_support", "per_rail_seat", _BOTH, "lateral (transversal) fastener damping (3D model)", three_d=True),
+    TrackKey("ballast_lateral_stiffness", "ballast_lateral_k", "MN/m", 1e6, "per_support", "", _BALLASTED, "lateral stiffness of the ballast under a sleeper (3D model)", three_d=True),
+    TrackKey("ballast_lateral_damping", "ballast_lateral_c", "kN*s/m", 1e3, "per_support", "", _BALLASTED, "lateral damping of the ballast under a sleeper (3D model)", three_d=True),
     TrackKey("approach_slab_length", "approach_length", "m", 1.0, "", "", _BOTH, "approach slab (transition zone) at each deck end"),
     TrackKey("approach_slab_mass", "approach_mass_per_length", "kg/m", 1.0, "per_length", "", _BOTH, "approach slab mass per metre, added to the lowest track mass"),  # a field per metre
     TrackKey("approach_support_stiffness_ratio", "approach_stiffness_ratio", "", 1.0, "", "", _BOTH, "lowest spring over the approach slab over its embankment value"),

@@ -1,0 +1,149 @@
+"""The vehicle's start state on the 3D model's two-rail track (`eurocheck.ttbi.track3d`).
+
+Start (`start_on_track`): the track deflected under the wheels' forces at rest (Q and Y of each
+wheel in the vehicle's start state, the creep forces at the run's speed with every velocity zero,
+as the kernel's first step evaluates them), on rigid ground (every wheel starts on the approach),
+carried along at the train's speed (`track3d.static_track_3d`: each node's inertia -m V^2 w'' and
+the dampers' forces in the train's frame; the kernel starts every node at -V dw/dx); each wheelset moved
+with its rails (bounce by the mean of its two rails' deflections, roll by their difference over
+2 b0, sway by the mean lateral deflection, the treads' approach kept where the rails spread) and
+the vehicle re-seated on them (static_state_3d, or in a curve steady_curving_state and a Newton
+on the deflected rails themselves), repeated until the rails no longer move.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from eurocheck.ttbi import _kernel3d
+from eurocheck.ttbi._track_kernel3d import R_Y_LEFT, R_Z_LEFT
+from eurocheck.ttbi.errors3d import TTBI3DError
+from eurocheck.ttbi.states3d import static_state_3d, steady_curving_state, wheelset_newton
+from eurocheck.ttbi.track3d import Track3D, Track3DError, rail_at, static_track_3d
+
+
+def wheel_forces_at_rest(vehicle, contact, u: np.ndarray, speed: float, curvature: float, rails: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Q (down) and Y (right) per wheel in the state u with every velocity zero, the creep forces
+    at `speed` (as the kernel evaluates them) [N]; on the rails' displacements `rails` (n_ws, 4:
+    z left, z right, y left, y right at each wheelset [m]), None: level, undisplaced rails."""
+    Q, Y = np.zeros(2 * vehicle.b0.size), np.zeros(2 * vehicle.b0.size)
+    for j in range(vehicle.b0.size):
+        q = _wheelset_values(vehicle, j, u)
+        for i in range(2):
+            out = _side_contact(vehicle, contact, j, i, q, None if rails is None else rails[j], speed, curvature)
+            Q[2 * j + i], Y[2 * j + i] = -out[1], -out[0]
+    return Q, Y
+
+
+def _wheelset_values(vehicle, j: int, u: np.ndarray) -> np.ndarray:
+    """(y, z, roll, yaw) of wheelset j in u, 0 where it lacks the freedom."""
+    row = vehicle.wheelset_dofs[j]
+    return np.where(row >= 0, u[np.maximum(row, 0)], 0.0)
+
+
+def _side_contact(vehicle, contact, j: int, i: int, q: np.ndarray, rails_j: np.ndarray | None, speed: float, curvature: float) -> np.ndarray:
+    """The kernel's contact of wheel side i of wheelset j at rest (q: its y, z, roll, yaw) on the
+    rails rails_j (z left, z right, y left, y right; None level): (F_y, F_z, M_roll, M_yaw) on the wheelset."""
+    c = contact
+    z_rail, y_rail = (0.0, 0.0) if rails_j is None else (float(rails_j[i]), float(rails_j[2 + i]))
+    s = vehicle.b0[j] if i == 1 else -vehicle.b0[j]
+    work = np.zeros(6)
+    _kernel3d._wheel_contact(i, s, vehicle.r0[j], float(speed), float(q[1]), float(q[0]), float(q[2]), 0.0, 0.0, float(q[3]), 0.0, z_rail, y_rail, 0.0,
+                             c.e, c.gamma, c.radius, c.y0, c.dy, c.c_h, c.c_h ** (2 / 3), c.k11, c.k22, c.k23, c.k33, c.mu, curvature, work)  # fmt: skip
+    return work[:4].copy()
+
+
+def _rails_at_wheelsets(track: Track3D, w: np.ndarray, theta: np.ndarray, wheel_x: np.ndarray) -> np.ndarray:
+    """(n_ws, 4): the rails' z left, z right, y left, y right at each wheelset [m]."""
+    return np.array([[rail_at(track, w, theta, row, x) for row in range(4)] for x in wheel_x])
+
+
+def _steady_on_rails(vehicle, contact, loads: np.ndarray, u: np.ndarray, rails: np.ndarray, speed: float, curvature: float,
+                     iterations: int = 30, tolerance: float = 1e-12) -> np.ndarray:  # fmt: skip
+    """loads - K u + contact(u on `rails`) = 0 on every DOF, the contact at rest, by
+    states3d.wheelset_newton (the scheme of steady_curving_state, on displaced rails)."""
+
+    def wheelset_force(j, q):
+        return sum(_side_contact(vehicle, contact, j, i, q, rails[j], speed, curvature) for i in range(2))
+
+    try:
+        return wheelset_newton(vehicle, loads, u, wheelset_force, iterations, tolerance, "no steady state of the vehicle on the deflected track found")
+    except TTBI3DError as exc:
+        raise Track3DError(str(exc)) from exc
+
+
+def _rail_shift(vehicle, contact, track: Track3D, w: np.ndarray, theta: np.ndarray, wheel_x: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Delta: the wheelset DOFs' move (bounce, roll, sway) that keeps every tread's approach of the
+    state v on level rails on the deflected rails w, theta (module docstring); zero elsewhere."""
+    grid = contact.y0 + contact.dy * np.arange(contact.e.shape[2])
+    shift = np.zeros(v.size)
+    for j, (dy, dz, droll, _) in enumerate(vehicle.wheelset_dofs):
+        z = [rail_at(track, w, theta, R_Z_LEFT + i, wheel_x[j]) for i in range(2)]
+        y = [rail_at(track, w, theta, R_Y_LEFT + i, wheel_x[j]) for i in range(2)]
+        y_w = float(v[dy]) if dy >= 0 else 0.0
+        sway = 0.5 * (y[0] + y[1]) if dy >= 0 else 0.0
+        # the tread's approach e(y_w - y_rail) changes where the rail moves sideways: take it out
+        t = [z[i] - (np.interp(y_w + sway - y[i], grid, contact.e[i, 0]) - np.interp(y_w, grid, contact.e[i, 0])) for i in range(2)]
+        if droll >= 0:
+            shift[dz] = 0.5 * (t[0] + t[1])
+            shift[droll] = (t[1] - t[0]) / (2.0 * vehicle.b0[j])
+        else:
+            shift[dz] = 0.5 * (t[0] + t[1])
+        if dy >= 0:
+            shift[dy] = sway
+    return shift
+
+
+def start_on_track(vehicle, contact, track: Track3D, wheel_x: np.ndarray, loads: np.ndarray, u: np.ndarray, speed: float, curvature: float,
+                   reseat: bool = True, moving: bool = True, iterations: int = 40, tolerance: float = 1e-12) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+    """The vehicle's start state and the track's static deflection and rotations under it.
+
+    u: the state on level, undisplaced rails under `loads` (gravity, or the curve's loads). The
+    track takes the wheels' forces at rest (`wheel_forces_at_rest`); the wheelsets move with
+    their rails by Delta (`_rail_shift`). With `reseat` the vehicle is re-seated on the deflected
+    rails: in v = u - Delta the contact is that of level rails, so v is the level-rail state under
+    loads - K Delta (states3d.static_state_3d, or steady_curving_state in a curve); repeated
+    until Delta changes by less than `tolerance` [m] (the rails' deflection hardly depends on it;
+    each pass shrinks the change by about 4 in a curve on the ballasted track, where the sleepers
+    sway too: some 20 passes there, a few on the slab).
+    In a curve the result is then polished on the deflected rails themselves (`_curving_on_track`).
+    Without `reseat` (a given initial state) u is only moved by Delta. `moving`: the deflection
+    carried along at `speed` (static_track_3d), else the static one."""
+    K = vehicle.stiffness.tocsr()
+    v = np.array(u, dtype=float)
+    shift = np.zeros_like(v)
+    for _ in range(iterations):
+        Q, Y = wheel_forces_at_rest(vehicle, contact, v, speed, curvature)
+        w, theta = static_track_3d(track, wheel_x, Q, Y, speed if moving else 0.0)
+        new_shift = _rail_shift(vehicle, contact, track, w, theta, wheel_x, v)
+        converged = np.max(np.abs(new_shift - shift)) < tolerance
+        shift = new_shift
+        if converged or not reseat:
+            if reseat and curvature != 0.0:
+                return _curving_on_track(vehicle, contact, track, wheel_x, loads, v + shift, w, theta, speed, curvature, moving)
+            return v + shift, w, theta
+        shifted = loads - K @ shift
+        if curvature == 0.0:
+            v = static_state_3d(dataclasses.replace(vehicle, gravity=shifted), contact)
+        else:
+            v = steady_curving_state(vehicle, contact, shifted, curvature, v)
+    raise Track3DError("no static state of the vehicle on the deflected track found")
+
+
+def _curving_on_track(vehicle, contact, track: Track3D, wheel_x, loads, u, w, theta, speed, curvature, moving, iterations=40, tolerance=1e-10):
+    """In a curve: the start of `start_on_track` polished on the deflected rails themselves (the
+    two rails spread apart under the curving forces, which moving the wheelset cannot follow on
+    both): Newton on the vehicle on the rails of the last track solve (`_steady_on_rails`), the
+    track again under the new wheel forces, until the rails move by less than `tolerance` [m]
+    (each pass shrinks the move by about 2.3 on the ballasted track, whose sleepers sway: some 15
+    passes there)."""
+    for _ in range(iterations):
+        rails = _rails_at_wheelsets(track, w, theta, wheel_x)
+        u = _steady_on_rails(vehicle, contact, loads, u, rails, speed, curvature)
+        Q, Y = wheel_forces_at_rest(vehicle, contact, u, speed, curvature, rails)
+        w, theta = static_track_3d(track, wheel_x, Q, Y, speed if moving else 0.0)
+        if np.max(np.abs(_rails_at_wheelsets(track, w, theta, wheel_x) - rails)) < tolerance:
+            return u, w, theta
+    raise Track3DError("no steady curving state of the vehicle on the deflected track found")
