@@ -210,3 +210,15 @@ def test_steady_curving_on_the_two_rail_track_balances_the_unbalanced_centrifuga
     assert first[0] == pytest.approx(steady[0], rel=start_error)
     later = (result.time >= 0.1) & (result.time <= 0.45)
     assert np.abs(first[later] - steady[later]).max() < 0.015 * abs(steady[0])
+
+
+def test_a_run_longer_than_the_route_stays_on_the_rails(power_car):
+    """A `duration` beyond the route (approach, deck, vehicle and approach again) lays the rails
+    under the whole run: the HSLM-A1 power car on straight smooth slab track, no bridge, 10 m
+    approach (a 46 m route), for 1.5 s at 190 km/h (79 m) keeps its wheel loads at its weight
+    (it diverged when the rails ended at the route's end)."""
+    car, vehicle, contact, b0 = power_car
+    result = crossing3d(no_bridge(), vehicle, contact, 190 / 3.6, [0.5], approach=10.0, duration=1.5, track=ballastless_d51())
+    weight = sum(b.mass for b in car.bodies) * 9.81
+    assert result.time[-1] == pytest.approx(1.5, abs=1e-3)
+    assert result.Q[:, -1].sum() == pytest.approx(weight, rel=0.02)

@@ -394,7 +394,8 @@ def _crossing_on_track(bridge, vehicle, contact, speed, points, irregularities, 
 
     x_front0 = -approach
     route = 2 * approach + bridge.deck_length + vehicle.length
-    track = track3d.track_3d(model, x_front0 - vehicle.length - track3d.TRACK_MARGIN, x_front0 + route + track3d.TRACK_MARGIN, bridge.deck_length)
+    run_length = route if duration is None else max(route, speed * duration)  # a longer `duration` must not run off the rails' end
+    track = track3d.track_3d(model, x_front0 - vehicle.length - track3d.TRACK_MARGIN, x_front0 + run_length + track3d.TRACK_MARGIN, bridge.deck_length)
     wheel_x = x_front0 - vehicle.wheelset_offsets
     try:
         u, w, theta = track3d_start.start_on_track(vehicle, contact, track, wheel_x, np.asarray(gravity, dtype=float), u, speed, curvature, reseat, moving_start)
