@@ -11,6 +11,7 @@ from eurocheck.checks import selection
 from eurocheck.checks.evaluate import evaluate
 from eurocheck.config.loader import load
 from eurocheck.report import context as report_context
+from eurocheck.report import ttbi_context
 from eurocheck.report.render import render_html
 from eurocheck.ttbi.outcome3d import nadal_wheel_history
 from eurocheck.ttbi.outputs import HALVING_CHECK_3D_KEYS
@@ -58,7 +59,7 @@ def test_the_report_lists_every_running_safety_quantity_and_draws_its_figures(ju
     result, checks = judged
     context = report_context.build(result, checks, selection.select(result.case))
     rows = context["ttbi"]["safety_rows"]
-    assert [r["quantity"] for r in rows] == [label for _, label, _, _ in report_context.RUNNING_SAFETY_ROWS] + ["Flange contact on the deck"]
+    assert [r["quantity"] for r in rows] == [label for _, label, _, _ in ttbi_context.RUNNING_SAFETY_ROWS] + ["Flange contact on the deck"]
     nadal = rows[0]
     assert nadal["value"] == f"{np.nanmax(result.trains[0].ttbi.running_safety.values['nadal']):.3f}" and "wheel at x =" in nadal["where"]
     assert "km/h, seed 5" in nadal["at"]
