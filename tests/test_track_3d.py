@@ -64,21 +64,43 @@ def test_static_point_load_on_one_rail_against_the_winkler_beam():
     assert np.abs(w[:n]).max() < 1e-6 * vertical.max()
 
 
+def flat_tread_runs(case, model, approach: float, duration: float):
+    """The vertical-plane crossing on `model` and the 3D one on flat treads (each wheel half the
+    vertical model's Hertz constant, no creep) at the same step, the track started at rest as the
+    vertical model starts it: (reference, 3D result, the 3D wheelset loads)."""
+    c, bridge, train = case
+    setup = setup_3d(train, bridge, WheelRailSpec(), None, c.output_points, approach)
+    flat = flat_contact(0.5 * hertz_constant(0.43), 0.43)
+    reference = crossing(bridge, train, SPEED, setup.points, approach=approach, track=model, duration=duration, out_every=1)
+    result = crossing3d(setup.bridge, setup.vehicle, flat, SPEED, setup.points, None, approach=approach, time_step=reference.time_step,
+                        out_every=1, duration=duration, track=model, track_moving_start=False)  # fmt: skip
+    wheelset = result.Q[0::2] + result.Q[1::2]
+    assert wheelset.shape == reference.wheel_forces.shape
+    return reference, result, wheelset
+
+
+def symmetric_smooth_run(case, model, approach: float):
+    """HSLM-A3 on straight smooth `model` track with S1002/60E1 at STABLE_SPEED until its first
+    wheelsets are 5 m past the deck; asserts that every lateral output is zero to round-off."""
+    c, bridge, train = case
+    setup = setup_3d(train, bridge, WheelRailSpec(), None, c.output_points, approach, track=model)
+    duration = (approach + bridge.deck_length + 5.0) / STABLE_SPEED
+    r = crossing3d(setup.bridge, setup.vehicle, setup.contact, STABLE_SPEED, setup.points, None, approach=approach, duration=duration, track=setup.track)
+    Q0 = r.static_Q.mean()
+    assert np.abs(r.Y).max() > 1e-3 * Q0  # each wheel pushes its rail outwards
+    assert np.abs(r.wheelset_offset).max() < 1e-12
+    assert np.abs(r.Y[0::2] + r.Y[1::2]).max() < 1e-9 * Q0
+    assert np.abs(r.deck_lateral).max() < 1e-15 and np.abs(r.deck_lateral_acceleration).max() < 1e-9
+    assert np.abs(r.carbody_lateral).max() < 1e-9
+
+
 def test_track_alone_reproduces_the_vertical_plane_track_model(case):
     """Flat treads (no conicity, no creep, each wheel half the vertical model's Hertz constant) and
     the track started at rest as the vertical model starts it: over the first 0.3 s on the approach
     the 3D wheelset loads equal the vertical-plane model's on the ballastless track
     (simulate.crossing, D5.1 track, seed 002 Tables 2-4) to 1e-9: two half rails on half fasteners
     over one slab are the whole-track rail of the vertical model under symmetric loads."""
-    c, bridge, train = case
-    model = ballastless_d51()
-    setup = setup_3d(train, bridge, WheelRailSpec(), None, c.output_points, APPROACH)
-    flat = flat_contact(0.5 * hertz_constant(0.43), 0.43)
-    reference = crossing(bridge, train, SPEED, setup.points, approach=APPROACH, track=model, duration=0.3, out_every=1)
-    result = crossing3d(setup.bridge, setup.vehicle, flat, SPEED, setup.points, None, approach=APPROACH, time_step=reference.time_step,
-                        out_every=1, duration=0.3, track=model, track_moving_start=False)  # fmt: skip
-    wheelset = result.Q[0::2] + result.Q[1::2]
-    assert wheelset.shape == reference.wheel_forces.shape
+    reference, _, wheelset = flat_tread_runs(case, ballastless_d51(), APPROACH, 0.3)
     assert np.abs(wheelset - reference.wheel_forces).max() < 1e-9 * reference.wheel_forces.max()
     assert np.ptp(reference.wheel_forces[0]) > 0.01 * reference.wheel_forces[0, 0]  # the start transient both share
 
@@ -132,16 +154,7 @@ def test_every_lateral_output_is_zero_for_symmetric_smooth_input(case):
     though the wheels spread the rails (gauge widening under the treads' lateral forces). Above
     the critical speed (390 km/h) hunting amplifies the contact tables' 1e-13 m left/right
     asymmetry that the rails' spreading samples: there the offsets reach 1e-10 m."""
-    c, bridge, train = case
-    setup = setup_3d(train, bridge, WheelRailSpec(), None, c.output_points, APPROACH, track=ballastless_d51())
-    duration = (APPROACH + bridge.deck_length + 5.0) / STABLE_SPEED
-    r = crossing3d(setup.bridge, setup.vehicle, setup.contact, STABLE_SPEED, setup.points, None, approach=APPROACH, duration=duration, track=setup.track)
-    Q0 = r.static_Q.mean()
-    assert np.abs(r.Y).max() > 1e-3 * Q0  # each wheel pushes its rail outwards
-    assert np.abs(r.wheelset_offset).max() < 1e-12
-    assert np.abs(r.Y[0::2] + r.Y[1::2]).max() < 1e-9 * Q0
-    assert np.abs(r.deck_lateral).max() < 1e-15 and np.abs(r.deck_lateral_acceleration).max() < 1e-9
-    assert np.abs(r.carbody_lateral).max() < 1e-9
+    symmetric_smooth_run(case, ballastless_d51(), APPROACH)
 
 
 def test_a_track_without_lateral_values_is_refused(case):

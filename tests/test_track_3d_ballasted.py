@@ -13,17 +13,13 @@ import pytest
 
 from eurocheck.bridges.build import build_bridge
 from eurocheck.config.loader import load
-from eurocheck.ttbi.crossing3d import crossing3d, flat_contact
 from eurocheck.ttbi.model3d import Model3DError, WheelRailSpec, setup_3d
-from eurocheck.ttbi.simulate import crossing, hertz_constant
 from eurocheck.ttbi.track import RAIL_60KG_LATERAL_I, ballasted_zhai
 from eurocheck.ttbi.track3d import static_track_3d, track_3d
-from test_track_3d import _winkler_peak
+from test_track_3d import _winkler_peak, flat_tread_runs, symmetric_smooth_run
 
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "d51-slab-25m-ttbi" / "bridge.toml"
 APPROACH = 10.0  # [m]: the first wheelsets reach the deck within 0.1 s
-SPEED = 390 / 3.6  # [m/s]
-STABLE_SPEED = 200 / 3.6  # [m/s], below HSLM-A3's linear critical speed (tests/test_track_3d.py)
 
 
 @pytest.fixture(scope="module")
@@ -71,15 +67,8 @@ def test_track_alone_reproduces_the_vertical_plane_ballasted_track_over_the_deck
     1e-9, with the ballast sprung on the deck (the preset) and with it moving with the deck (seed
     003's arrangement): two rails on half pads, half sleepers and half ballast blocks are the
     vertical model's whole track under symmetric loads, and the deck takes the same load."""
-    c, bridge, train = case
     model = dataclasses.replace(ballasted_zhai(), ballast_moves_with_deck=with_deck)
-    setup = setup_3d(train, bridge, WheelRailSpec(), None, c.output_points, APPROACH)
-    flat = flat_contact(0.5 * hertz_constant(0.43), 0.43)
-    reference = crossing(bridge, train, SPEED, setup.points, approach=APPROACH, track=model, duration=0.4, out_every=1)
-    result = crossing3d(setup.bridge, setup.vehicle, flat, SPEED, setup.points, None, approach=APPROACH, time_step=reference.time_step,
-                        out_every=1, duration=0.4, track=model, track_moving_start=False)  # fmt: skip
-    wheelset = result.Q[0::2] + result.Q[1::2]
-    assert wheelset.shape == reference.wheel_forces.shape
+    reference, result, wheelset = flat_tread_runs(case, model, APPROACH, 0.4)
     assert np.abs(wheelset - reference.wheel_forces).max() < 1e-9 * reference.wheel_forces.max()
     deflection = np.abs(reference.deck_displacement).max()
     assert deflection > 1e-3  # the wheelsets load the deck
@@ -90,16 +79,7 @@ def test_every_lateral_output_is_zero_for_symmetric_smooth_input_on_ballast(case
     """Straight smooth ballasted track, the symmetric HSLM-A3 and bridge, S1002/60E1 at 200 km/h:
     every lateral output zero to round-off while the first wheelsets cross the deck (issue 10,
     validation), though each wheel pushes its rail outwards."""
-    c, bridge, train = case
-    setup = setup_3d(train, bridge, WheelRailSpec(), None, c.output_points, APPROACH, track=ballasted_zhai())
-    duration = (APPROACH + bridge.deck_length + 5.0) / STABLE_SPEED
-    r = crossing3d(setup.bridge, setup.vehicle, setup.contact, STABLE_SPEED, setup.points, None, approach=APPROACH, duration=duration, track=setup.track)
-    Q0 = r.static_Q.mean()
-    assert np.abs(r.Y).max() > 1e-3 * Q0
-    assert np.abs(r.wheelset_offset).max() < 1e-12
-    assert np.abs(r.Y[0::2] + r.Y[1::2]).max() < 1e-9 * Q0
-    assert np.abs(r.deck_lateral).max() < 1e-15 and np.abs(r.deck_lateral_acceleration).max() < 1e-9
-    assert np.abs(r.carbody_lateral).max() < 1e-9
+    symmetric_smooth_run(case, ballasted_zhai(), APPROACH)
 
 
 def test_ballasted_track_without_the_ballast_lateral_stiffness_is_refused(case):
