@@ -193,8 +193,8 @@ def test_ballastless_track_loads_with_the_3d_model_and_records_its_lateral_value
     assert any(p.key == "ttbi.track.lateral_pad_stiffness_per_rail_seat" and "ttbi.model = '3d'" in p.expected for p in info.value.problems)
 
 
-@pytest.mark.parametrize("track, start_error", [(ballastless_d51(), 0.005), (ballasted_zhai(), 0.05)], ids=["ballastless", "ballasted"])
-def test_steady_curving_on_the_two_rail_track_balances_the_unbalanced_centrifugal_force(power_car, track, start_error):
+@pytest.mark.parametrize("track, start_error, early_error", [(ballastless_d51(), 0.005, 0.015), (ballasted_zhai(), 0.05, 0.05)], ids=["ballastless", "ballasted"])
+def test_steady_curving_on_the_two_rail_track_balances_the_unbalanced_centrifugal_force(power_car, track, start_error, early_error):
     """The HSLM-A1 power car of tests/test_curving_3d.py (D5.1, seed 002, Tables 6-10) on a 2000 m
     right curve with 100 mm cant at 190 km/h (112 mm cant deficiency) on the D5.1 two-rail track
     and on the ballasted one (whose sleepers sway on the ballast), no bridge: the sum of the
@@ -207,7 +207,8 @@ def test_steady_curving_on_the_two_rail_track_balances_the_unbalanced_centrifuga
     vertical deflections, carried along with their inertia and damping) against a run started
     30 m earlier, at the same places (the same fasteners passing): the first wheelset's lateral
     force at the start within 0.5 % on the slab track, within 5 % on the ballasted one (measured
-    0.07 % and 4.1 %: track3d.static_track_3d), and within 1.5 % of it from 0.1 s on."""
+    0.09 % and 4.1 %: track3d.static_track_3d), over the first 0.1 s within 1.5 % and 5 %
+    (measured 1.2 % and 4.1 %), and within 1.5 % of it from 0.1 s on (0.3 % and 1.4 %)."""
     car, vehicle, contact, b0 = power_car
     speed = 190 / 3.6
     result = crossing3d(no_bridge(), vehicle, contact, speed, [0.5], approach=10.0, duration=0.5, curve=Curve(2000.0, CANT), track=track)
@@ -221,6 +222,7 @@ def test_steady_curving_on_the_two_rail_track_balances_the_unbalanced_centrifuga
     first = result.Y[0] + result.Y[1]
     steady = np.interp(result.time + 30.0 / speed, earlier.time, earlier.Y[0] + earlier.Y[1])
     assert first[0] == pytest.approx(steady[0], rel=start_error)
+    assert np.abs(first[result.time < 0.1] - steady[result.time < 0.1]).max() < early_error * abs(steady[0])
     later = (result.time >= 0.1) & (result.time <= 0.45)
     assert np.abs(first[later] - steady[later]).max() < 0.015 * abs(steady[0])
 

@@ -145,4 +145,4 @@ def test_the_command_line_judges_running_safety_on_the_ballasted_two_rail_track(
     running_safety = ["EN14363.nadal", "EN14363.unloading", "EN14363.guiding-force", "EN14363.instability", "Messina.overturning", "Messina.derailment"]
     assert {status[i] for i in running_safety} <= {"PASS", "FAIL"}, status
     notes = " ".join(result["notes"])
-    assert "on sleepers (rigid in bounce, roll and sway" in notes and "per sleeper [assumed]" in notes
+    assert "on sleepers (rigid in bounce, roll and sway" in notes and "50 MN/m [assumed], 40 kN s/m [assumed] per sleeper" in notes

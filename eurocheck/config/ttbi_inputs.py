@@ -21,7 +21,7 @@ from eurocheck.trains.hslm import HSLM_A_NAMES
 from eurocheck.ttbi.catalogue import VEHICLE_NAMES, vehicle_train
 from eurocheck.ttbi.custom_cars import custom_car_3d
 from eurocheck.ttbi.irregularity import PROFILE_CLASSES
-from eurocheck.ttbi.track import user_track
+from eurocheck.ttbi.track import BALLAST_LATERAL_C, BALLAST_LATERAL_K, PRESET_SOURCES, user_track
 from eurocheck.ttbi.vehicles import conventional_cars, sprung_mass_train
 from eurocheck.units import LENGTH, format_quantity
 
@@ -37,9 +37,12 @@ _TRACK_NOTES_3D = {
     "none": "two rails rigid on the deck, rigid ground before and after the deck",
     "ballastless": "two rails, each on vertical and lateral fasteners at 0.588 m on the slab (D5.1): on the deck the slab moves with it, off it the slab rests on the subgrade (laterally rigid ground [assumed])",
     "ballasted": (
-        "two rails, each on vertical pads (Zhai, Wang & Lin 2004) and lateral fasteners (1.5e7 N/m, 5.0e4 N s/m per rail seat: Hindawi Adv. Civ. Eng. 2021, 8847633, Table 2 [verify]) "
+        "two rails, each on vertical pads (Zhai, Wang & Lin 2004) and lateral fasteners "
+        f"({PRESET_SOURCES['ballasted']['lateral_pad_stiffness']}; {PRESET_SOURCES['ballasted']['lateral_pad_damping']}), "
+        f"the rails' lateral bending {PRESET_SOURCES['ballasted']['rail_lateral_bending_stiffness']}, "
         "on sleepers at 0.6 m, each sleeper rigid in bounce, roll and sway, on a ballast block under each rail seat and the sub-ballast; the sleeper's lateral support by the ballast "
-        "50 MN/m and 40 kN s/m per sleeper [assumed: no source found; a [ttbi.track] table on the 'ballasted' preset sets them: ballast_lateral_stiffness_per_support, ballast_lateral_damping_per_support]"
+        f"{BALLAST_LATERAL_K / 1e6:g} MN/m and {BALLAST_LATERAL_C / 1e3:g} kN s/m per sleeper [assumed: no source found; a [ttbi.track] table on the 'ballasted' preset "
+        "sets them: ballast_lateral_stiffness_per_support, ballast_lateral_damping_per_support]"
     ),
 }
 

@@ -8,7 +8,7 @@ import numpy as np
 from eurocheck.ttbi.processing import maxima
 from eurocheck.ttbi.simulate import crossing
 from eurocheck.ttbi.sweep import GOVERNED_SAFETY, history_of
-from eurocheck.ttbi.track import BALLAST_LATERAL_C, BALLAST_LATERAL_K, TRACK_MODELS, user_track
+from eurocheck.ttbi.track import TRACK_MODELS, user_track
 
 
 def track_model(spec):
@@ -244,8 +244,9 @@ def ttbi_outputs(case, bridge, responses, notes, governing, points):
     return histories, found, step_check
 
 
-def _rails_3d(spec) -> str:
-    """How the 3D note names the rails' support: rigid, or the two-rail track that ran."""
+def _rails_3d(spec, defaulted: set[str]) -> str:
+    """How the 3D note names the rails' support: rigid, or the two-rail track that ran (`defaulted`:
+    the input keys left at their defaults, whose assumed values the note marks)."""
     model = track_model(spec)
     if model is None:
         return "two rails rigid on the deck (no track layers)"
@@ -253,19 +254,24 @@ def _rails_3d(spec) -> str:
         f"two rails on track {track_label(spec)}, each rail its own Hermite beam (EI {model.rail_bending_stiffness / 2e6:.4g} MN m2 vertical, "
         f"{model.rail_lateral_bending_stiffness / 2e6:.4g} MN m2 lateral) on fasteners every {model.spacing:g} m "
         f"(vertical {model.k1 / 2e6:.4g} MN/m, {model.c1 / 2e3:.4g} kN s/m; lateral {model.lateral_k1 / 2e6:.4g} MN/m, {model.lateral_c1 / 2e3:.4g} kN s/m per rail seat) "
-        + (_ballast_3d(model) if model.ballasted else
+        + (_ballast_3d(model, isinstance(spec, str), defaulted) if model.ballasted else
            "on the slab: on the deck the slab moves with the deck, off it the slab rests on the subgrade vertically and the fasteners on rigid ground laterally [assumed]")
     )  # fmt: skip
 
 
-def _ballast_3d(model) -> str:
-    """The ballasted two-rail track's supports, for the 3D note."""
+def _ballast_3d(model, by_name: bool, defaulted: set[str]) -> str:
+    """The ballasted two-rail track's supports, for the 3D note; the sleeper's lateral support
+    marked [assumed] where it is the preset's (the track given by name, or the key left out)."""
     on_deck = "the ballast moves with the deck" if model.ballast_moves_with_deck else "the ballast blocks rest on the deck on the sub-ballast springs"
+
+    def mark(stem: str) -> str:
+        return " [assumed]" if by_name or f"ttbi.track.{stem}_per_support" in defaulted else ""
+
     return (
         f"on sleepers (rigid in bounce, roll and sway; half of each, {model.m2 / 2:.4g} kg, under each rail seat) on a ballast block under each rail seat "
         f"({model.k2 / 2e6:.4g} MN/m, {model.m3 / 2:.4g} kg, sub-ballast {model.k3 / 2e6:.4g} MN/m); the sleeper's lateral support "
-        f"{model.ballast_lateral_k / 1e6:.4g} MN/m, {model.ballast_lateral_c / 1e3:.4g} kN s/m per sleeper"
-        f"{' [assumed]' if (model.ballast_lateral_k, model.ballast_lateral_c) == (BALLAST_LATERAL_K, BALLAST_LATERAL_C) else ''}; on the deck {on_deck}, off it the ground is rigid"
+        f"{model.ballast_lateral_k / 1e6:.4g} MN/m{mark('ballast_lateral_stiffness')}, {model.ballast_lateral_c / 1e3:.4g} kN s/m{mark('ballast_lateral_damping')} "
+        f"per sleeper; on the deck {on_deck}, off it the ground is rigid"
     )
 
 
@@ -275,7 +281,7 @@ def _model_3d_note(case, responses) -> str:
     w = case.wheel_rail
     wheel = f"conical wheel (conicity {w.conicity:g}, flange {np.degrees(w.flange_angle):.0f} deg)" if w.wheel == "conical" else f"wheel {w.wheel}"
     text = (
-        f"3D TTBI: {_rails_3d(case.ttbi.track)}, vehicles in lateral, vertical, roll, pitch and yaw; {wheel} on rail {w.rail}, "
+        f"3D TTBI: {_rails_3d(case.ttbi.track, {d.key for d in case.defaults_applied})}, vehicles in lateral, vertical, roll, pitch and yaw; {wheel} on rail {w.rail}, "
         f"inclination {w.rail_inclination:.4g} rad, gauge {1e3 * w.gauge:.0f} mm, back-to-back {1e3 * w.back_to_back:.0f} mm, friction {w.mu:g}, "
         "Hertz normal and Kalker creep forces with Shen-Hedrick-Elkins saturation"
     )

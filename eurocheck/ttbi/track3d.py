@@ -28,7 +28,7 @@ stiffness; lateral: 48 EI_z / s^3 + 2 k_l + the Hertz stiffness x sin^2 of the s
 angle) over the rail node's mass, and of a slab, half-sleeper, sleeper-sway and ballast node; and
 RAIL_DAMPING_FRACTION of the rail node's m / c for its lateral damping (fastener plus the lateral
 creep f22 / V at the static wheel load that the wheel's creepage applies to the rail's velocity),
-and of the swaying sleeper's.
+and of the sleepers' and ballast blocks' (they do not govern with the preset's values).
 """
 
 from __future__ import annotations
@@ -229,10 +229,11 @@ def static_track_3d(track: Track3D, wheel_x: np.ndarray, Q: np.ndarray, Y: np.nd
     differences), by fixed-point iteration until the deflection changes by less than `tolerance`
     x its largest value. The inertia is (V / V_cr)^2 of the stiffness (a few per cent at 390 km/h
     on the D5.1 track); the dampers matter most on the ballasted preset's lateral fasteners
-    (c V / k over 0.2 m at 190 km/h). Measured against a run started 30 m earlier at the same
+    (c V / k about 0.18 m at 190 km/h). Measured against a run started 30 m earlier at the same
     place (HSLM-A1 power car, 2000 m curve with 112 mm cant deficiency at 190 km/h): the first
-    wheelset's guiding force starts 0.07 % off on the D5.1 slab track (0.9 % without the
-    dampers), 4.1 % on the ballasted one (6.3 % without); within 1.2 % by 0.1 s on both."""
+    wheelset's guiding force starts 0.1 % off on the D5.1 slab track (0.9 % without the
+    dampers), 4.1 % on the ballasted one (6.3 % without); within 1.5 % after 0.1 s on both
+    (tests/test_track_3d.py)."""
     n, rows = track.n, track.rows
     beams = _beams(track)
     parts = []
@@ -312,9 +313,11 @@ def track_time_step_3d(track: Track3D, contact, vehicle, Q0: np.ndarray, speed: 
         omega2.append(float(np.max(2 * (track.k_v + track.k_b) / half_sleeper)))
         omega2.append(float(np.max(2 * (2 * track.k_l + track.k_bl) / track.sleeper_mass)))
         rates.append(float(np.max((2 * track.c_l + track.c_bl) / track.sleeper_mass)))
+        rates.append(float(np.max((track.c_v + track.c_b) / half_sleeper)))  # the preset's: 1070 1/s, under the rail's
         loose = track.ballast_mass > 0
         if np.any(loose):
             omega2.append(float(np.max(2 * (track.k_b[loose] + track.k_s[loose]) / track.ballast_mass[loose])))
+            rates.append(float(np.max((track.c_b[loose] + track.c_s[loose]) / track.ballast_mass[loose])))
     slab = track.slab_mass > 0
     if np.any(slab):
         omega2.append(float(np.max((48 * track.EI_slab / s**3 + 2 * (2 * track.k_v[slab] + track.k_s[slab])) / track.slab_mass[slab])))
