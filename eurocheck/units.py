@@ -223,8 +223,16 @@ def format_quantity(value: float, unit: str, digits: int = 3) -> str:
     return f"{_significant(q.magnitude, digits)} {q.units:~P}".strip()
 
 
+#: Below this magnitude a number is written with an exponent: in fixed point 3 significant figures
+#: of a round-off value (4.4e-15 kN of a lateral force on symmetric input) take 20 characters and
+#: run over the report's next column.
+EXPONENT_BELOW = 1e-4
+
+
 def _significant(x: float, digits: int) -> str:
     if x == 0 or not math.isfinite(x):
         return f"{x:g}"
+    if abs(x) < EXPONENT_BELOW:
+        return f"{x:.{digits - 1}e}"
     decimals = max(0, digits - 1 - int(math.floor(math.log10(abs(x)))))
     return f"{x:.{decimals}f}"

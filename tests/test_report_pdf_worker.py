@@ -48,3 +48,15 @@ def test_a_check_s_value_wraps_before_its_unit_never_inside_it():
     assert whole_units("2.20 m/s²") == "2.20 m/\u2060s²" and whole_units("0.00631 mm") == "0.00631 mm"
     template = _environment().from_string("{{ value|whole_units }}")
     assert template.render(value="3.50 m/s²").replace("\u2060", "") == "3.50 m/s²"
+
+
+def test_a_round_off_value_is_written_with_an_exponent():
+    """A quantity below 1e-4 of its unit is written "4.40e-15 kN", not in fixed point: a
+    symmetric 3D run's lateral force of 4.4e-15 kN took 20 characters and ran over the next column
+    of the running-safety table (seen in the PDF of a ballasted 3D run); numbers above keep their
+    fixed-point form."""
+    from eurocheck.units import format_quantity
+
+    assert format_quantity(4.4e-15, "kN") == "4.40e-15 kN"
+    assert format_quantity(-4.12e-5, "m/s^2") == "-4.12e-05 m/s²"
+    assert format_quantity(0.00631, "mm") == "0.00631 mm" and format_quantity(0.1, "m") == "0.100 m"
