@@ -16,7 +16,8 @@ from eurocheck.config.loader import load
 from eurocheck.errors import InputError
 from eurocheck.ttbi.outputs import track_model
 from eurocheck.ttbi.simulate import crossing
-from eurocheck.ttbi.track import TRACK_KEYS, TRACK_MODELS, mesh, rail_height, static_deflection, user_track
+from eurocheck.ttbi.track import TRACK_MODELS, mesh, rail_height, static_deflection
+from eurocheck.ttbi.track_keys import TRACK_KEYS, user_track
 from eurocheck.ttbi.vehicles import sprung_mass_train
 
 L, EI, MASS = 25.0, 152e9, 33_100.0

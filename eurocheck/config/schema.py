@@ -337,7 +337,7 @@ _TrackMass = TrackMass
 
 class TrackInput(_Section):
     """A user track, [ttbi.track]: a preset and any of its values replaced (keys in
-    eurocheck.ttbi.track.TRACK_KEYS; "per_support" = both rails at one sleeper or fastener
+    eurocheck.ttbi.track_keys.TRACK_KEYS; "per_support" = both rails at one sleeper or fastener
     position, "per_rail_seat" = one rail there, "per_rail" / "per_track" per metre)."""
 
     preset: Optional[Literal["ballasted", "ballastless"]] = None  # default: [track].type

@@ -21,7 +21,8 @@ from eurocheck.trains.hslm import HSLM_A_NAMES
 from eurocheck.ttbi.catalogue import VEHICLE_NAMES, vehicle_train
 from eurocheck.ttbi.custom_cars import custom_car_3d
 from eurocheck.ttbi.irregularity import PROFILE_CLASSES
-from eurocheck.ttbi.track import BALLAST_LATERAL_C, BALLAST_LATERAL_K, PRESET_SOURCES, user_track
+from eurocheck.ttbi.track import BALLAST_LATERAL_C, BALLAST_LATERAL_K
+from eurocheck.ttbi.track_keys import PRESET_SOURCES, user_track
 from eurocheck.ttbi.vehicles import conventional_cars, sprung_mass_train
 from eurocheck.units import LENGTH, format_quantity
 

@@ -8,7 +8,8 @@ import numpy as np
 from eurocheck.ttbi.processing import maxima
 from eurocheck.ttbi.simulate import crossing
 from eurocheck.ttbi.sweep import GOVERNED_SAFETY, history_of
-from eurocheck.ttbi.track import TRACK_MODELS, user_track
+from eurocheck.ttbi.track import TRACK_MODELS
+from eurocheck.ttbi.track_keys import user_track
 
 
 def track_model(spec):
