@@ -234,6 +234,7 @@ def _figures(result: AnalysisResult, checks: list[CheckResult]) -> dict[str, Fig
         ("deck_displacement_z", "Deck displacement [mm]", 1e3, None),
     ):
         h = result.histories.get(key)
+        figures[key + "_history"] = None  # no history where no crossing loaded the deck
         if h is None:
             continue
         column = int(np.argmax(np.abs(h.acceleration if key == "deck_acceleration_z" else h.displacement).max(axis=0)))

@@ -58,6 +58,7 @@ def ttbi_section(result: AnalysisResult, checks: list[CheckResult]) -> dict:
     figures = {
         "unloading": Figure("envelope_figure", (curves_u, "Max. wheel unloading 1 − Q/Q0 [-]"), {"limit": unloading_limits[0] if unloading_limits else None, "limit_label": "limit" if unloading_limits else ""}),
         "carbody": Figure("envelope_figure", (curves_c, "Max. carbody acceleration [m/s²]"), {"limit": comfort_limits[0] if comfort_limits else None, "limit_label": "limit" if comfort_limits else ""}),
+        "wheel_force": None,  # drawn below where a crossing governs the unloading (none where every crossing failed)
     }
     governing = (result.ttbi_governing or {}).get("wheel_unloading")
     if governing is not None:
@@ -161,6 +162,8 @@ def _running_safety_figures(result: AnalysisResult, checks: list[CheckResult]) -
     figures = {
         "nadal": Figure("envelope_figure", (nadal, "Max. Nadal quotient Y/Q [-]"), limit_of("nadal_index")),
         "guiding": Figure("envelope_figure", (guiding, "Max. sum of guiding forces, 2 m mean [kN]"), limit_of("guiding_force_sum", "kN")),
+        "nadal_history": None,  # drawn below where a crossing governs Nadal
+        "lateral_force_history": None,
     }
     governing = (result.ttbi_governing or {}).get("nadal")
     if governing is not None:
