@@ -240,8 +240,8 @@ def _problems(write_toml, text):
 @pytest.mark.parametrize(
     "text, key, expected, found",
     [
-        (TTBI_3D + 'cant = "100 mm"\n', "ttbi.cant", "only with ttbi.curve_radius", "cant without curve_radius"),
-        (TTBI_3D + 'curve_direction = "left"\n', "ttbi.curve_direction", "only with ttbi.curve_radius", "without curve_radius"),
+        (TTBI_3D + 'cant = "100 mm"\n', "ttbi.cant", "only with a curve: ttbi.curve_radius", "cant without curve_radius"),
+        (TTBI_3D + 'curve_direction = "left"\n', "ttbi.curve_direction", "only with a curve: ttbi.curve_radius", "without curve_radius"),
         (TTBI_3D + 'curve_radius = "0 m"\n', "ttbi.curve_radius", "between 100 m and 1000 km", "'0 m'"),
         (TTBI_3D + 'curve_radius = "-800 m"\n', "ttbi.curve_radius", "between 100 m and 1000 km", "'-800 m'"),
         (TTBI_3D + 'curve_radius = "800 m"\ncant = "2 m"\n', "ttbi.cant", "between 0 mm and 300 mm", "'2 m'"),
@@ -278,6 +278,38 @@ def test_curve_is_recorded_and_reaches_the_setup(write_toml):
     assert curve_of(left.ttbi) == Curve(-800.0, 0.0)
     straight = load(write_toml(TTBI_3D))
     assert {s.key: s for s in straight.settings}["ttbi.curve_radius"].text == "straight" and curve_of(straight.ttbi) is None
+
+
+def _on_curved_line(text, line):
+    return text.replace("[line]", "[line]\n" + line)
+
+
+def test_the_3d_model_runs_the_lines_curve_and_says_so(write_toml):
+    """Without ttbi.curve_radius the 3D TTBI runs line.radius with line.cant (recorded as defaults
+    that name the line); ttbi.cant and curve_direction apply to the line's curve; ttbi.curve_radius
+    replaces it and says so; the vertical model records that it runs straight."""
+    case = load(write_toml(_on_curved_line(TTBI_3D, 'radius = "1200 m"\ncant = "120 mm"')))
+    settings = {s.key: s for s in case.settings}
+    assert curve_of(case.ttbi) == Curve(1200.0, 0.12)
+    assert (settings["ttbi.curve_radius"].text, settings["ttbi.curve_radius"].origin) == ("1200 m", "default")
+    assert "line.radius" in settings["ttbi.curve_radius"].note and "line.cant" in settings["ttbi.cant"].note
+    own_cant = load(write_toml(_on_curved_line(TTBI_3D + 'cant = "60 mm"\ncurve_direction = "left"\n', 'radius = "1200 m"\ncant = "120 mm"')))
+    assert curve_of(own_cant.ttbi) == Curve(-1200.0, 0.06)
+    assert {s.key: s for s in own_cant.settings}["ttbi.cant"].origin == "input"
+    no_cant = load(write_toml(_on_curved_line(TTBI_3D, 'radius = "1200 m"')))
+    assert curve_of(no_cant.ttbi) == Curve(1200.0, 0.0) and "no cant" in {s.key: s for s in no_cant.settings}["ttbi.cant"].note
+    own = load(write_toml(_on_curved_line(TTBI_3D + 'curve_radius = "3000 m"\n', 'radius = "1200 m"\ncant = "120 mm"')))
+    assert curve_of(own.ttbi) == Curve(3000.0, 0.0)
+    assert "replaces line.radius 1200 m" in {s.key: s for s in own.settings}["ttbi.curve_radius"].note
+    vertical = load(write_toml(_on_curved_line(TTBI_3D.replace('"3d"', '"vertical"'), 'radius = "1200 m"')))
+    note = {s.key: s for s in vertical.settings}["ttbi.curve_radius"]
+    assert note.text == "straight" and "not applied" in note.note and curve_of(vertical.ttbi) is None
+
+
+def test_a_line_curve_too_sharp_for_the_3d_model_names_the_key(write_toml):
+    problems = _problems(write_toml, _on_curved_line(TTBI_3D, 'radius = "60 m"'))
+    assert [p.key for p in problems] == ["line.radius"]
+    assert "at least 100 m" in problems[0].expected and "60 m" in problems[0].found
 
 
 def test_a_run_whose_every_crossing_fails_still_writes_its_report(write_toml, tmp_path):

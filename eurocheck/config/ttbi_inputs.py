@@ -48,6 +48,9 @@ _TRACK_NOTES_3D = {
 }
 
 
+#: the lower end of ttbi.curve_radius's range (schema.TTBI): the 3D model's curves
+_TTBI_CURVE_MIN = 100.0
+
 _MODEL_NOTES = {
     "vertical": "vertical plane: one averaged rail, vehicles in bounce and pitch",
     "3d": "two rails; vehicles in lateral, vertical, roll, pitch and yaw; wheel-rail contact with creep ([ttbi.wheel_rail])",
@@ -84,7 +87,7 @@ def resolve_ttbi(ctx: InputContext, model: schema.BridgeInput, train_set: TrainS
         wheel_rail = resolve_wheel_rail(ctx, ttbi)
     elif ttbi.wheel_rail is not None:
         ctx.problem("ttbi.wheel_rail", "a [ttbi.wheel_rail] table only with ttbi.model = '3d' (the vertical-plane model has no wheel-rail geometry)", "[ttbi.wheel_rail] with model = 'vertical'")
-    _resolve_curve(ctx, ttbi, model.line.radius)
+    ttbi = _resolve_curve(ctx, ttbi, model.line)
     _resolve_critical_speed(ctx, ttbi)
     given_bridge = "bridge" in ctx.raw.get("ttbi", {})
     ctx.record("ttbi.bridge", ttbi.bridge, not given_bridge, "the bridge's modes respond to the train" if ttbi.bridge == "flexible" else
@@ -107,26 +110,53 @@ def _resolve_critical_speed(ctx: InputContext, ttbi: schema.TTBI) -> None:
     ctx.record("ttbi.critical_speed", "true" if ttbi.critical_speed else "false", not given, what)
 
 
-def _resolve_curve(ctx: InputContext, ttbi: schema.TTBI, line_radius: float | None) -> None:
+def _resolve_curve(ctx: InputContext, ttbi: schema.TTBI, line: schema.Line) -> schema.TTBI:
     """ttbi.curve_radius, curve_direction and cant: only with model = '3d', cant and direction only
-    on a curve; recorded (straight track as the default) for model = '3d'."""
+    on a curve; recorded (straight track as the default) for model = '3d'. Without curve_radius the
+    3D model runs the line's curve (line.radius with line.cant) where the line has one: the bridge
+    stands in that curve, and its running safety is checked there."""
     given = ctx.raw.get("ttbi", {})
+    if ttbi.curve_radius is None and line.radius is not None and ttbi.model == "3d":
+        return _line_curve(ctx, ttbi, line)
     if ttbi.curve_radius is None:
         for key in ("cant", "curve_direction"):
             if key in given:
-                ctx.problem(f"ttbi.{key}", f"ttbi.{key} only with ttbi.curve_radius (a straight track has no {'cant' if key == 'cant' else 'direction'})", f"{key} without curve_radius")
+                ctx.problem(f"ttbi.{key}", f"ttbi.{key} only with a curve: ttbi.curve_radius, or line.radius with model = '3d' (a straight track has no {'cant' if key == 'cant' else 'direction'})", f"{key} without curve_radius")
         if ttbi.model == "3d":
-            note = "no curve" + (f" (line.radius {line_radius:g} m is not applied to the TTBI: set ttbi.curve_radius for it)" if line_radius is not None else "")
-            ctx.record("ttbi.curve_radius", "straight", True, note)
-        return
+            ctx.record("ttbi.curve_radius", "straight", True, "no curve")
+        elif line.radius is not None:
+            ctx.record("ttbi.curve_radius", "straight", True, f"line.radius {line.radius:g} m is not applied to the TTBI: the vertical-plane model has no lateral freedom to carry the centrifugal force or the cant (model = '3d' runs the line's curve)")
+        return ttbi
     if ttbi.model != "3d":
         ctx.problem("ttbi.curve_radius", "a curve only with ttbi.model = '3d' (the vertical-plane model has no lateral freedom to carry the centrifugal force or the cant)", f"curve_radius = {ttbi.curve_radius:g} m with model = 'vertical'")
-        return
+        return ttbi
+    from_line = "" if line.radius is None else f"; it replaces line.radius {line.radius:g} m in the TTBI"
+    ctx.record("ttbi.curve_radius", f"{ttbi.curve_radius:g} m", False, "constant over the whole model, on and off the bridge (quasi-static curving in the track-following frame)" + from_line)
+    _record_curve_side(ctx, ttbi, "the outer rail's height over the inner one across the rail-centre distance" + ("; none given: no cant" if ttbi.cant is None else ""))
+    return ttbi
+
+
+def _line_curve(ctx: InputContext, ttbi: schema.TTBI, line: schema.Line) -> schema.TTBI:
+    """model = '3d' without ttbi.curve_radius on a curved line: the line's radius, and its cant
+    unless ttbi.cant is given."""
+    if line.radius < _TTBI_CURVE_MIN:
+        ctx.problem("line.radius", f"at least {_TTBI_CURVE_MIN:g} m for the 3D TTBI, which runs the line's curve (or set ttbi.curve_radius)", f"{line.radius:g} m")
+        return ttbi
+    cant_given = "cant" in ctx.raw.get("ttbi", {})
+    cant = ttbi.cant if cant_given else line.cant
+    ttbi = ttbi.model_copy(update={"curve_radius": line.radius, "cant": cant})
+    ctx.record("ttbi.curve_radius", f"{line.radius:g} m", True, "line.radius, run by the 3D TTBI constant over the whole model, on and off the bridge (quasi-static curving in the track-following frame); ttbi.curve_radius sets another")
+    cant_note = "given in [ttbi]" if cant_given else ("line.cant" if line.cant is not None else "none given (line.cant or ttbi.cant): no cant")
+    _record_curve_side(ctx, ttbi, f"the outer rail's height over the inner one across the rail-centre distance; {cant_note}", cant_default=not cant_given)
+    return ttbi
+
+
+def _record_curve_side(ctx: InputContext, ttbi: schema.TTBI, cant_note: str, cant_default: bool | None = None) -> None:
+    given = ctx.raw.get("ttbi", {})
     outer = "left" if ttbi.curve_direction == "right" else "right"
-    ctx.record("ttbi.curve_radius", f"{ttbi.curve_radius:g} m", False, "constant over the whole model, on and off the bridge (quasi-static curving in the track-following frame)")
     ctx.record("ttbi.curve_direction", ttbi.curve_direction, "curve_direction" not in given, f"the {outer} rail is the outer (raised) one")
     cant = ttbi.cant if ttbi.cant is not None else 0.0
-    ctx.record("ttbi.cant", f"{cant * 1e3:g} mm", ttbi.cant is None, "the outer rail's height over the inner one across the rail-centre distance" + ("; none given: no cant" if ttbi.cant is None else ""))
+    ctx.record("ttbi.cant", f"{cant * 1e3:g} mm", ttbi.cant is None if cant_default is None else cant_default, cant_note)
 
 
 def _check_3d(ctx: InputContext, ttbi: schema.TTBI, named: list, sprung: list, use: list) -> None:
