@@ -3,7 +3,8 @@ its pads, half a rigid sleeper under each rail seat (bounce and roll), a ballast
 the sub-ballast, the sleeper's sway on the ballast's lateral support; Zhai, Wang & Lin (2004) for
 the vertical values (shared/domain/models.md, the 'ballasted' preset), the lateral values of
 track.ballasted_zhai [verify / assumed]. Bridge: the InBridge4EU D5.1 25 m slab bridge (seed 002,
-Table 1; examples/d51-slab-25m-ttbi), HSLM-A3 in 3D (seed 002, Tables 6-10)."""
+Table 1; examples/d51-slab-25m-ttbi), HSLM-A3 in 3D (seed 002, Tables 6-10); and a single wheelset pushing
+the slab and the ballasted track laterally into a sine-mode deck."""
 
 import dataclasses
 from pathlib import Path
@@ -14,9 +15,10 @@ import pytest
 from eurocheck.bridges.build import build_bridge
 from eurocheck.config.loader import load
 from eurocheck.ttbi.model3d import Model3DError, WheelRailSpec, setup_3d
-from eurocheck.ttbi.track import RAIL_60KG_LATERAL_I, ballasted_zhai
+from eurocheck.ttbi.track import RAIL_60KG_LATERAL_I, ballasted_zhai, ballastless_d51
 from eurocheck.ttbi.track3d import static_track_3d, track_3d
 from test_track_3d import _winkler_peak, flat_tread_runs, symmetric_smooth_run
+from test_ttbi_3d_kernel import pushed_wheelset_on_a_sine_deck
 
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "d51-slab-25m-ttbi" / "bridge.toml"
 APPROACH = 10.0  # [m]: the first wheelsets reach the deck within 0.1 s
@@ -146,3 +148,23 @@ def test_the_command_line_judges_running_safety_on_the_ballasted_two_rail_track(
     assert {status[i] for i in running_safety} <= {"PASS", "FAIL"}, status
     notes = " ".join(result["notes"])
     assert "on sleepers (rigid in bounce, roll and sway" in notes and "50 MN/m [assumed], 40 kN s/m [assumed] per sleeper" in notes
+
+
+@pytest.mark.parametrize(
+    "model, with_deck", [("ballastless", False), ("ballasted", False), ("ballasted", True)], ids=["slab", "ballast sprung on the deck", "ballast moving with the deck"]
+)
+def test_the_track_carries_a_lateral_wheel_force_into_the_deck(model, with_deck):
+    """A frictionless wheelset pushed right against its flange (40 kN, 100 kN load) crawling at
+    20 m/s onto a 25 m span with one vertical and one lateral sine mode (10 and 12 Hz, 20 %
+    damping so that the entry transient has decayed), as tests/test_ttbi_3d_kernel.py's rigid-rail
+    case (pushed_wheelset_on_a_sine_deck) but on the two-rail track: on the slab through the
+    lateral fasteners, on ballast through the fasteners, the sleepers' sway and the ballast's
+    lateral support. With the wheelset at
+    midspan the deck's lateral and vertical deflections are the static modal responses, the push
+    times phi_l(L/2)^2 / omega_l^2 and the load times phi_v(L/2)^2 / omega_v^2 (mass-normalised
+    sine modes; the track's spreading leaves the phi-weighted load unchanged: the foundation
+    reaction of a Winkler beam under a point load has no second moment, Hetenyi 1946) within 0.5 %
+    (measured: under 0.1 %; the loading's 0.4 Hz against 12 Hz adds 0.1 %)."""
+    track = ballastless_d51() if model == "ballastless" else dataclasses.replace(ballasted_zhai(), ballast_moves_with_deck=with_deck)
+    deflection, static = pushed_wheelset_on_a_sine_deck(20.0, 3.0, 0.2, track)
+    assert deflection == pytest.approx(static, rel=0.005)

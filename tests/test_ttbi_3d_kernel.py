@@ -371,12 +371,13 @@ def test_creep_damping_sets_a_stable_time_step_at_low_speed():
         crossing3d(no_bridge(), vehicle, contact, 1.0, [], approach=500.0, duration=0.5, initial_state=start, time_step=1.6 / rate)
 
 
-def test_lateral_wheel_forces_load_the_bridge_laterally():
-    """The frictionless wheelset pushed right against its flange (40 kN, 100 kN load) crawling at
-    2 m/s over a 25 m span with one vertical and one lateral sine mode (10 and 12 Hz): at midspan
-    the deck's lateral and vertical deflections are the static modal responses, the push times
-    phi_l(L/2)^2 / omega_l^2 and the load times phi_v(L/2)^2 / omega_v^2 (mass-normalised modes;
-    quasi-static: the crossing takes 150 periods) within 1 %, lateral to the right (the push's sign)."""
+def pushed_wheelset_on_a_sine_deck(speed: float, approach: float, zeta: float, track=None):
+    """The frictionless wheelset pushed right against its flange (40 kN, 100 kN load) from
+    `approach` before a 25 m span with one vertical and one lateral sine mode (10 and 12 Hz,
+    damping `zeta`) until it is at midspan, on rigid rails or on `track` (a TrackModel): the
+    deck's (lateral, vertical) deflection at midspan then, and their static modal responses, the
+    push times phi_l(L/2)^2 / omega_l^2 and the load times phi_v(L/2)^2 / omega_v^2
+    (mass-normalised modes)."""
     conicity, beta, gap, push, load, L, mass = 0.05, np.radians(70.0), 0.006, 40e3, 100e3, 25.0, 15e3
     contact = conical_contact(conicity, R0, C_H, 0.0, 0.0, mu=0.0, flange_angle=beta, clearance=gap)
     vehicle = single_wheelset(c_y=2e6, c_z=2e6, c_roll=1e6, load=load, lateral_force=push, yaw=False)
@@ -385,9 +386,18 @@ def test_lateral_wheel_forces_load_the_bridge_laterally():
     zero = np.zeros_like(s)
     rows = [np.array(r) for r in ([s, zero], [s, zero], [zero, s], [zero, s])]
     omega = 2 * np.pi * np.array([10.0, 12.0])
-    deck = Bridge3D(omega, np.full(2, 0.02), x, np.ascontiguousarray([spline_pieces(x, r).coefficients.transpose(1, 2, 0) for r in rows]), L, True)
-    speed, approach = 2.0, 1.0
-    result = crossing3d(deck, vehicle, contact, speed, [L / 2], approach=approach, duration=(approach + L / 2) / speed, initial_state=offset_state(vehicle, contact, gap + 3e-5, conicity))
+    deck = Bridge3D(omega, np.full(2, zeta), x, np.ascontiguousarray([spline_pieces(x, r).coefficients.transpose(1, 2, 0) for r in rows]), L, True)
+    result = crossing3d(deck, vehicle, contact, speed, [L / 2], approach=approach, duration=(approach + L / 2) / speed,
+                        initial_state=offset_state(vehicle, contact, gap + 3e-5, conicity), track=track)  # fmt: skip
     peak = (1 / np.sqrt(mass * L / 2)) ** 2
-    assert result.deck_lateral[0, -1] == pytest.approx(push * peak / omega[1] ** 2, rel=0.01)
-    assert result.deck_vertical[0, -1] == pytest.approx(load * peak / omega[0] ** 2, rel=0.01)
+    return (result.deck_lateral[0, -1], result.deck_vertical[0, -1]), (push * peak / omega[1] ** 2, load * peak / omega[0] ** 2)
+
+
+def test_lateral_wheel_forces_load_the_bridge_laterally():
+    """The frictionless wheelset pushed right against its flange (40 kN, 100 kN load) crawling at
+    2 m/s over a 25 m span with one vertical and one lateral sine mode (10 and 12 Hz): at midspan
+    the deck's lateral and vertical deflections are the static modal responses
+    (pushed_wheelset_on_a_sine_deck; quasi-static: the crossing takes 150 periods) within 1 %,
+    lateral to the right (the push's sign)."""
+    deflection, static = pushed_wheelset_on_a_sine_deck(2.0, 1.0, 0.02)
+    assert deflection == pytest.approx(static, rel=0.01)
