@@ -34,7 +34,7 @@ from eurocheck.config.loader import load
 from eurocheck.errors import InputError
 from eurocheck.ttbi.crossing3d import Bridge3D, Curve, RailIrregularities, Vehicle3D, conical_contact, crossing3d
 from eurocheck.ttbi.errors3d import TTBI3DError
-from eurocheck.ttbi.states3d import curve_loads, static_state_3d, steady_curving_state
+from eurocheck.ttbi.states3d import _continued_curving_state, curve_loads, curving_start, static_state_3d, steady_curving_state
 from eurocheck.ttbi.model3d import WheelRailSpec, contact_tables, curve_of, kernel_contact_tables, vehicle_3d
 from eurocheck.ttbi.simulate import WHEEL_RADIUS, hertz_constant
 from eurocheck.ttbi.vehicles import (
@@ -124,6 +124,32 @@ def test_sharp_curve_runs_on_both_flanges_and_still_balances(power_car):
     assert transfer == pytest.approx(2 * a_u * sum(b.mass * b.cg_height for b in car.bodies) / (2 * b0), rel=0.015)
     assert np.flatnonzero(result.flange_steps).tolist() == [0, 3, 4]  # wheels: 1 left, 2 right, 3 left
     assert result.wheelset_offset[1, -1] > 4e-3 and result.wheelset_offset[0, -1] < -6e-3
+
+
+def test_flange_running_beyond_the_continuations_reach_is_found_by_settling_in_time(power_car):
+    """The 1:40 cone with its 70 deg flange (examples/d51-slab-25m-3d's pair) on a 7000 m curve with
+    160 mm cant at 390 km/h (cant deficiency 96 mm): every wheelset runs on its outer flange, and
+    the continuation from straight track stalls near the end (Newton finds no descent among the
+    flanges' steep contact forces). curving_start settles in time from there and Newton polishes
+    the state: sum Y = -m a_u within 1 % (the statics of the cant deficiency, module docstring),
+    and the crossing started from it holds it (every Y steady to 1e-6 of the weight)."""
+    car = power_car[0]
+    spec = WheelRailSpec(wheel="conical")
+    b0 = kernel_contact_tables(spec, 0.43).b0
+    vehicle, contact = vehicle_3d(car, b0, 0.43), contact_tables(spec, 0.43)
+    speed, curve = 390 / 3.6, Curve(7000.0, 0.16)
+    loads = curve_loads(vehicle, curve, speed)
+    with pytest.raises(TTBI3DError, match="stalled"):
+        _continued_curving_state(vehicle, contact, loads, curve.curvature)
+    start = curving_start(vehicle, contact, loads, curve, speed)
+    assert np.all(start[vehicle.wheelset_dofs[:, 0]] < -6.9e-3)  # on the left (outer) flanges: 7.0 mm clearance
+    result = crossing3d(no_bridge(), vehicle, contact, speed, [0.5], approach=10.0, duration=0.3, curve=curve)
+    tail = result.time > 0.1
+    mass = sum(b.mass for b in car.bodies)
+    phi = math.asin(curve.cant / (2 * b0))
+    a_u = speed**2 / curve.radius * math.cos(phi) - G * math.sin(phi)
+    assert np.ptp(result.Y[:, tail], axis=1).max() < 1e-6 * mass * G
+    assert result.Y[:, tail].sum(axis=0).mean() == pytest.approx(-mass * a_u, rel=0.01)
 
 
 def test_time_domain_run_from_centred_wheelsets_settles_on_the_steady_state(power_car):

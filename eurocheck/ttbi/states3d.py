@@ -3,8 +3,8 @@ the two-rail track `track3d`): on level, straight rails (`static_state_3d`: whee
 Newton on their bounce and roll, the suspensions in equilibrium) and on a constant curve with
 cant in its track-following frame (`curve_loads`, the constant forces that replace gravity;
 `steady_curving_state`, every DOF by `wheelset_newton`, with a continuation from straight track
-where Newton alone finds none). Equations and their sources: docs/vehicles-3d.md, "Steady
-curving".
+where Newton alone finds none, and settling in time where the continuation stalls). Equations
+and their sources: docs/vehicles-3d.md, "Steady curving".
 """
 
 from __future__ import annotations
@@ -181,11 +181,19 @@ def wheelset_newton(vehicle: Vehicle3D, loads: np.ndarray, u: np.ndarray, wheels
     raise TTBI3DError(failure)
 
 
+class _ContinuationStalled(TTBI3DError):
+    """The continuation's last solution `state` at `fraction` of the curve's loads."""
+
+    def __init__(self, message: str, state: np.ndarray, fraction: float):
+        super().__init__(message)
+        self.state, self.fraction = state, fraction
+
+
 def _continued_curving_state(vehicle: Vehicle3D, contact: ContactTables, loads: np.ndarray, curvature: float) -> np.ndarray:
     """steady_curving_state by continuation from the straight track's static state: the curve's
     loads and curvature scaled by t from 0 to 1, each step from the last solution (a sharp curve,
     where the flanges close, is out of Newton's reach from centred wheelsets); the step in t grows
-    after a success and halves after a failure, down to 1/256."""
+    after a success and halves after a failure, down to 1/256 (then _ContinuationStalled)."""
     u = static_state_3d(vehicle, contact)
     t, step = 0.0, 0.25
     while t < 1.0:
@@ -196,22 +204,54 @@ def _continued_curving_state(vehicle: Vehicle3D, contact: ContactTables, loads: 
         except (TTBI3DError, np.linalg.LinAlgError):
             step *= 0.5
             if step < 1.0 / 256.0:
-                raise TTBI3DError(f"no steady curving state found: the continuation from straight track stalled at {100 * t:.0f} % of the curve's loads") from None
+                raise _ContinuationStalled(f"no steady curving state found: the continuation from straight track stalled at {100 * t:.0f} % of the curve's loads", u, t) from None
     return u
 
 
+#: Settling in time where the continuation stalls: chunks of this many seconds [s], at most
+#: SETTLE_CHUNKS of them, each followed by a Newton polish.
+SETTLE_CHUNK = 2.0
+SETTLE_CHUNKS = 4
+
+
+def _settled_curving_state(vehicle: Vehicle3D, contact: ContactTables, loads: np.ndarray, curve: Curve, speed: float, stall: _ContinuationStalled) -> np.ndarray:
+    """steady_curving_state where the continuation stalls (wheelsets running into their flanges,
+    whose steep contact forces leave Newton without a descent direction near the solution): the
+    vehicle runs under the whole curve's loads on rigid rails from the continuation's last
+    solution, by the crossing's own kernel, for SETTLE_CHUNK seconds at a time; after each chunk
+    Newton polishes the state it reached (its basin contains the solution once the suspension's
+    transient has decayed). The result is Newton's solution, as without the fallback."""
+    from eurocheck.ttbi.crossing3d import Bridge3D, crossing3d
+
+    nowhere = Bridge3D(np.ones(1), np.zeros(1), np.array([0.0, 1.0]), np.zeros((4, 1, 4, 1)), 1.0, False)  # every shape zero: rigid ground
+    u = stall.state
+    for _ in range(SETTLE_CHUNKS):
+        run = crossing3d(nowhere, vehicle, contact, speed, [], approach=speed * SETTLE_CHUNKS * SETTLE_CHUNK, duration=SETTLE_CHUNK, curve=curve, initial_state=(u, np.zeros_like(u)))
+        u = run.final_state
+        try:
+            return steady_curving_state(vehicle, contact, loads, curve.curvature, u)
+        except (TTBI3DError, np.linalg.LinAlgError):
+            continue
+    raise TTBI3DError(f"{stall}; settling in time from there for {SETTLE_CHUNKS * SETTLE_CHUNK:g} s reached no state Newton could polish")
+
+
 def curving_start(vehicle: Vehicle3D, contact: ContactTables, loads: np.ndarray, curve: Curve, speed: float) -> np.ndarray:
-    """The steady curving state the crossing starts from; where there is none (a wheel lifts off
-    under the unbalanced force, or the wheelsets find no equilibrium within the contact), the
-    vehicle cannot run this curve at this speed in the model: CrossingNotCompleted, so that a
-    sweep records the speed instead of stopping."""
+    """The steady curving state the crossing starts from: Newton from the wheelsets seated under
+    the curve's loads, else the continuation from straight track, else (where the continuation
+    stalls) settling in time from its last solution. Where there is none (a wheel lifts off under
+    the unbalanced force, or the wheelsets find no equilibrium within the contact), the vehicle
+    cannot run this curve at this speed in the model: CrossingNotCompleted, so that a sweep
+    records the speed instead of stopping."""
     failures = (TTBI3DError, np.linalg.LinAlgError)
     try:
         try:
             seated = static_state_3d(dataclasses.replace(vehicle, gravity=loads), contact)
             return steady_curving_state(vehicle, contact, loads, curve.curvature, seated)
         except failures:
-            return _continued_curving_state(vehicle, contact, loads, curve.curvature)
+            try:
+                return _continued_curving_state(vehicle, contact, loads, curve.curvature)
+            except _ContinuationStalled as stall:
+                return _settled_curving_state(vehicle, contact, loads, curve, speed, stall)
     except failures as exc:
         raise CrossingNotCompleted(
             f"no steady curving state at {3.6 * speed:.0f} km/h on the {abs(curve.radius):g} m curve with cant {1e3 * curve.cant:g} mm "
