@@ -1,0 +1,64 @@
+"""Does a yaw damper change D5.1's 3D running-safety figures? examples/d51-slab-25m-3d at 390 km/h
+(its two high-quality realisations, rigid rails, the 1:40 cone), HSLM-A3 as in the catalogue
+(D5.1 Tables 6-10 give no yaw damper) and with a linear yaw damper on every bogie, one each side
+1.3 m from the axis at the secondary suspension's height [assumed]: the maxima of the unloading,
+Nadal and the sum of guiding forces while on the deck.
+
+A sensitivity run, not a timing: the catalogue trains take no yaw damper through bridge.toml, so
+the script replaces vehicles.HSLM_3D before the example is loaded. Run as
+`python benchmarks/d51_yaw_dampers.py` (about 30 s per damper value, one core).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tempfile
+from pathlib import Path
+
+EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "d51-slab-25m-3d" / "bridge.toml"
+#: linear yaw damping per damper [N s/m]; 0: the catalogue's vehicles
+DAMPING = (0.0, 250e3, 1000e3)
+SEMI_SPACING = 1.3  # [m] [assumed]
+
+
+def at_390_kmh(folder: Path) -> Path:
+    """The example restricted to 390 km/h, without the critical-speed search."""
+    text = EXAMPLE.read_text(encoding="utf-8")
+    for old, new in (('speed_min = "380 km/h"', 'speed_min = "390 km/h"'), ('speed_max = "400 km/h"', 'speed_max = "390 km/h"'), ("critical_speed = true", "critical_speed = false")):
+        if old not in text:
+            raise SystemExit(f"{EXAMPLE}: the line {old!r} is no longer there; update this script")
+        text = text.replace(old, new)
+    path = folder / "bridge.toml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def maxima(path: Path, yaw_damping: float) -> tuple[float, float, float]:
+    from eurocheck import analysis
+    from eurocheck.config.loader import load
+    from eurocheck.ttbi import vehicles
+
+    catalogue = vehicles.HSLM_3D
+    if yaw_damping > 0.0:
+        damper = vehicles.Stage3D(0.0, 0.0, yaw_damping, 0.0, SEMI_SPACING, catalogue.secondary.height)
+        vehicles.HSLM_3D = dataclasses.replace(catalogue, yaw_damper=damper)
+    try:
+        result = analysis.run(load(path), workers=1)
+    finally:
+        vehicles.HSLM_3D = catalogue
+    ttbi = result.trains[0].ttbi
+    values = ttbi.running_safety.values
+    return float(ttbi.wheel_unloading.max()), float(values["nadal"].max()), float(values["guiding_force_sum"].max())
+
+
+def main() -> None:
+    with tempfile.TemporaryDirectory() as folder:
+        path = at_390_kmh(Path(folder))
+        print("yaw damping [kN s/m per damper] | unloading | Nadal Y/Q | sum Y (2 m) [kN]")
+        for c in DAMPING:
+            unloading, nadal, guiding = maxima(path, c)
+            print(f"{c / 1e3:>31.0f} | {unloading:9.3f} | {nadal:9.3f} | {guiding / 1e3:16.1f}")
+
+
+if __name__ == "__main__":
+    main()
