@@ -340,12 +340,14 @@ def test_a_line_curve_too_sharp_for_the_3d_model_names_the_key(write_toml):
 
 def test_a_run_whose_every_crossing_fails_still_writes_its_report(write_toml, tmp_path):
     """A curve with no steady curving state (100 m at 200 km/h without cant: 31 m/s² unbalanced)
-    fails every crossing before it starts: the PDF is still written (its figures of the governing
-    crossings absent, not a template error), and the running-safety checks are NOT EVALUATED."""
+    fails every crossing before it starts (the continuation stalls, and settling in time from there
+    diverges; the note says both): the PDF is still written (its figures of the governing crossings
+    absent, not a template error), and the running-safety checks are NOT EVALUATED."""
     text = TTBI_3D.replace('speed_max = "300 km/h"', 'speed_max = "200 km/h"') + 'curve_radius = "100 m"\n[rules]\nsets = ["EN1990-A2", "EN14363"]\n'
     run = subprocess.run([sys.executable, "-m", "eurocheck", str(write_toml(text)), "--out", str(tmp_path / "reports"), "--json", str(tmp_path / "r.json")], capture_output=True, text=True)
     assert run.returncode == 1 and "Traceback" not in run.stderr and "internal error" not in run.stderr, run.stderr
-    assert "no steady curving state" in " ".join((run.stdout + run.stderr).split())
+    said = " ".join((run.stdout + run.stderr).split())
+    assert "no steady curving state" in said and "stalled at" in said and "settling in time from there failed" in said
     assert (tmp_path / "reports" / "bridge-report.pdf").read_bytes()[:5] == b"%PDF-"
     checks = json.loads((tmp_path / "r.json").read_text())["checks"]
     safety = [c for c in checks if "Nadal" in c["title"] or "unloading" in c["title"]]

@@ -226,7 +226,10 @@ def _settled_curving_state(vehicle: Vehicle3D, contact: ContactTables, loads: np
     nowhere = Bridge3D(np.ones(1), np.zeros(1), np.array([0.0, 1.0]), np.zeros((4, 1, 4, 1)), 1.0, False)  # every shape zero: rigid ground
     u = stall.state
     for _ in range(SETTLE_CHUNKS):
-        run = crossing3d(nowhere, vehicle, contact, speed, [], approach=speed * SETTLE_CHUNKS * SETTLE_CHUNK, duration=SETTLE_CHUNK, curve=curve, initial_state=(u, np.zeros_like(u)))
+        try:
+            run = crossing3d(nowhere, vehicle, contact, speed, [], approach=speed * SETTLE_CHUNKS * SETTLE_CHUNK, duration=SETTLE_CHUNK, curve=curve, initial_state=(u, np.zeros_like(u)))
+        except TTBI3DError as exc:  # (a wheel off its rail under loads the vehicle cannot carry)
+            raise TTBI3DError(f"{stall}; settling in time from there failed: {exc}") from exc
         u = run.final_state
         try:
             return steady_curving_state(vehicle, contact, loads, curve.curvature, u)
