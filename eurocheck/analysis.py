@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Callable
 
@@ -44,6 +45,17 @@ class TrainResponse:
     phi_dyn_speed: float  # [m/s]
     static_deflection_exact: float  # largest static deflection at the output points, full static model [m]
     ttbi: TTBIEnvelope | None = None  # wheel and carbody maxima, method = "ttbi"
+
+    @property
+    def loaded(self) -> np.ndarray:
+        """Per speed: the sweep holds a deck response (False where every TTBI crossing left the deck
+        unloaded: its maxima there are zeros, not responses)."""
+        return np.ones(self.sweep.speeds.size, dtype=bool) if self.ttbi is None else self.ttbi.loaded
+
+    def speed_maxima(self, attribute: str) -> np.ndarray:
+        """Per speed the largest of the sweep's `attribute` ("acceleration_max", "displacement_max")
+        over the output points; NaN where the sweep holds no deck response."""
+        return np.where(self.loaded, getattr(self.sweep, attribute).max(axis=1), np.nan)
 
 
 @dataclass(frozen=True)
@@ -239,9 +251,12 @@ def crossing_piece(setups, piece):
 
 def _ttbi_train_response(bridge: BridgeModel, train: AxleTrain, result, points: np.ndarray) -> TrainResponse:
     static = bridge.train_static_maxima(train, points, modal=True)
-    ratio = result.sweep.displacement_max / static[None, :]
-    i, _ = np.unravel_index(np.argmax(ratio), ratio.shape)
     exact = float(bridge.train_static_maxima(train, points, modal=False).max())
+    loaded = result.envelope.loaded
+    if not loaded.any():  # no crossing loaded the deck: phi'_dyn is not computed (NaN), not -1
+        return TrainResponse(train, result.sweep, static, math.nan, math.nan, exact, result.envelope)
+    ratio = np.where(loaded[:, None], result.sweep.displacement_max / static[None, :], -np.inf)
+    i, _ = np.unravel_index(np.argmax(ratio), ratio.shape)
     return TrainResponse(train, result.sweep, static, float(ratio.max() - 1.0), float(result.sweep.speeds[i]), exact, result.envelope)
 
 

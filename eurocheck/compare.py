@@ -105,23 +105,23 @@ def rows(columns: list[Column]) -> list[dict]:
 
 
 def key_responses(column: Column) -> dict:
-    """The numbers that explain a verdict, in SI units (speeds in km/h)."""
+    """The numbers that explain a verdict, in SI units (speeds in km/h); the deck's maxima None
+    (with their train and speed) where no crossing loaded the deck."""
     result = column.result
-    best_acc = max(result.trains, key=lambda r: r.sweep.acceleration_max.max())
-    best_dis = max(result.trains, key=lambda r: r.sweep.displacement_max.max())
-    ia = np.unravel_index(np.argmax(best_acc.sweep.acceleration_max), best_acc.sweep.acceleration_max.shape)[0]
-    idd = np.unravel_index(np.argmax(best_dis.sweep.displacement_max), best_dis.sweep.displacement_max.shape)[0]
-    return {
-        "n0_Hz": result.n0,
-        "damping_ratio": result.damping.ratio,
-        "deck_acceleration_max": float(best_acc.sweep.acceleration_max.max()),
-        "deck_acceleration_train": best_acc.train.name,
-        "deck_acceleration_speed_kmh": round(float(best_acc.sweep.speeds[ia]) * 3.6, 6),
-        "deck_displacement_max_m": float(best_dis.sweep.displacement_max.max()),
-        "deck_displacement_train": best_dis.train.name,
-        "deck_displacement_speed_kmh": round(float(best_dis.sweep.speeds[idd]) * 3.6, 6),
-        "deflection_lm71_m": result.lm71.deflection,
-    }
+    keys = {"n0_Hz": result.n0, "damping_ratio": result.damping.ratio}
+    for name, attribute in (("deck_acceleration", "acceleration_max"), ("deck_displacement", "displacement_max")):
+        train, i, value = None, None, -np.inf
+        for r in result.trains:
+            per_speed = r.speed_maxima(attribute)
+            if np.any(np.isfinite(per_speed)) and np.nanmax(per_speed) > value:
+                train, i = r, int(np.nanargmax(per_speed))
+                value = float(per_speed[i])
+        unit = "_max" if name == "deck_acceleration" else "_max_m"
+        keys[name + unit] = None if train is None else value
+        keys[name + "_train"] = None if train is None else train.train.name
+        keys[name + "_speed_kmh"] = None if train is None else round(float(train.sweep.speeds[i]) * 3.6, 6)
+    keys["deflection_lm71_m"] = result.lm71.deflection
+    return keys
 
 
 def applicable(check: CheckResult | None) -> bool:

@@ -354,6 +354,38 @@ def test_a_run_whose_every_crossing_fails_still_writes_its_report(write_toml, tm
     assert safety and {c["status"] for c in safety} == {"NOT EVALUATED"}, [(c["id"], c["status"]) for c in checks]
 
 
+def test_a_train_that_never_loaded_the_deck_has_no_dynamic_figures(write_toml):
+    """Where every crossing of a train failed (the curve of the test above), its sweep holds zeros,
+    not responses: phi'_dyn, the design factor and the peak deck responses are not computed (NaN,
+    null in the JSON, "not computed" in the report and the comparison), never phi'_dyn = -1 or a
+    peak deck acceleration of 0 m/s²."""
+    from eurocheck import analysis
+    from eurocheck.checks import selection
+    from eurocheck.checks.evaluate import evaluate
+    from eurocheck.compare import Column, key_responses
+    from eurocheck.report import compare_context, context
+    from eurocheck.results_json import result_document
+
+    text = TTBI_3D.replace('speed_max = "300 km/h"', 'speed_max = "200 km/h"') + 'curve_radius = "100 m"\n'
+    case = load(write_toml(text))
+    result = analysis.run(case, workers=1)
+    response = result.trains[0]
+    assert not response.loaded.any() and math.isnan(response.phi_dyn) and np.isnan(response.speed_maxima("acceleration_max")).all()
+    rule_sets = selection.select(case)
+    checks = evaluate(rule_sets, result)
+    document = result_document(result, checks)["trains"][0]
+    assert document["phi_dyn"] is None and document["design_factor"] is None and document["design_deflection_m"] is None
+    report = context.build(result, checks, rule_sets)
+    row = report["trains"][0]
+    assert row["acc_max"] == row["dis_max"] == row["phi_dyn"] == "not computed"
+    assert report["design_effect"]["worst"] == "not computed"
+    column = Column("as given", case, result, tuple(rule_sets), tuple(checks))
+    keys = key_responses(column)
+    assert keys["deck_acceleration_max"] is None and keys["deck_displacement_max_m"] is None
+    cells = [row["cells"][0] for row in compare_context.response_rows([column]) if row["label"].startswith("peak deck")]
+    assert len(cells) == 2 and all(c.startswith("not computed") for c in cells)
+
+
 def test_the_wheelset_newton_reports_a_residual_it_cannot_lower():
     """states3d.wheelset_newton, the solver of the steady states (on rigid rails and on the
     two-rail track): a smooth problem converges to its solution; one whose wheelset force jumps

@@ -67,7 +67,7 @@ def _covered(name: str, read: Callable[[AnalysisResult], list[Record]]) -> Calla
 
 def _loaded(response) -> np.ndarray:
     """Per speed: the sweep holds a deck response (a TTBI speed whose every crossing left the deck unloaded does not)."""
-    return np.ones(response.sweep.speeds.size, dtype=bool) if response.ttbi is None else response.ttbi.loaded
+    return response.loaded
 
 
 def _sweep_records(result: AnalysisResult, attribute: str) -> list[Record]:

@@ -55,14 +55,27 @@ def response_rows(columns: list[Column]) -> list[dict]:
         {"label": "damping ratio", "cells": [f"{100 * k['damping_ratio']:.3f} %" for k in keys]},
         {
             "label": "peak deck acceleration",
-            "cells": [f"{k['deck_acceleration_max']:.3g} m/s² ({k['deck_acceleration_train']} at {k['deck_acceleration_speed_kmh']:.0f} km/h)" for k in keys],
+            "cells": [_peak(k["deck_acceleration_max"], "m/s²", k["deck_acceleration_train"], k["deck_acceleration_speed_kmh"]) for k in keys],
         },
         {
             "label": "peak deck displacement",
-            "cells": [f"{1e3 * k['deck_displacement_max_m']:.3g} mm ({k['deck_displacement_train']} at {k['deck_displacement_speed_kmh']:.0f} km/h)" for k in keys],
+            "cells": [_peak(None if k["deck_displacement_max_m"] is None else 1e3 * k["deck_displacement_max_m"], "mm", k["deck_displacement_train"], k["deck_displacement_speed_kmh"]) for k in keys],
         },
         {"label": "deflection α·Φ·LM71", "cells": [f"{1e3 * k['deflection_lm71_m']:.3g} mm" for k in keys]},
     ]
+
+
+def _governing_note(columns: list[Column]) -> str:
+    """The deck acceleration's governing case of each column; where no column has one (no crossing
+    loaded the deck, or no acceleration rule applies), that is said instead of an empty list."""
+    cases = [f"{c.name}: {governing_text(ch.governing)}" for c in columns for ch in c.checks if ch.rule.quantity == "deck_acceleration_z" and ch.governing is not None]
+    return "Governing cases of the deck acceleration: " + ("; ".join(cases) if cases else "none (no column has a computed deck acceleration under a rule that applies)")
+
+
+def _peak(value: float | None, unit: str, train: str | None, speed_kmh: float | None) -> str:
+    if value is None:
+        return "not computed (no crossing loaded the deck: the notes say why)"
+    return f"{value:.3g} {unit} ({train} at {speed_kmh:.0f} km/h)"
 
 
 def _envelope_figure(columns: list[Column], mode: str) -> Figure:
@@ -72,13 +85,17 @@ def _envelope_figure(columns: list[Column], mode: str) -> Figure:
     curves, limits = [], []
     if mode == RULE_SETS:
         for r in columns[0].result.trains:
-            curves.append((r.train.name, r.sweep.speeds * 3.6, r.sweep.acceleration_max.max(axis=1)))
+            curves.append((r.train.name, r.sweep.speeds * 3.6, r.speed_maxima("acceleration_max")))  # NaN: a gap where no crossing loaded the deck
     else:
         for column in columns:
             speeds = np.unique(np.concatenate([r.sweep.speeds for r in column.result.trains]))
-            envelope = np.zeros(speeds.size)
+            envelope = np.full(speeds.size, np.nan)
             for r in column.result.trains:
-                envelope = np.maximum(envelope, np.interp(speeds, r.sweep.speeds, r.sweep.acceleration_max.max(axis=1)))
+                loaded = r.loaded
+                if loaded.any():  # interpolated over the loaded speeds only, not outside them
+                    inside = (speeds >= r.sweep.speeds[loaded].min()) & (speeds <= r.sweep.speeds[loaded].max())
+                    values = np.interp(speeds, r.sweep.speeds[loaded], r.speed_maxima("acceleration_max")[loaded])
+                    envelope = np.fmax(envelope, np.where(inside, values, np.nan))
             curves.append((column.name, speeds * 3.6, envelope))
     for column in columns:
         for check in column.checks:
@@ -117,8 +134,6 @@ def build(columns: list[Column], mode: str) -> dict:
         "rows": table_rows(columns),
         "responses": response_rows(columns),
         "figure": _envelope_figure(columns, mode),
-        "governing_note": "Governing cases: " + "; ".join(
-            f"{c.name}: {governing_text(ch.governing)}" for c in columns for ch in c.checks if ch.rule.quantity == "deck_acceleration_z" and ch.governing is not None
-        ),
+        "governing_note": _governing_note(columns),
         "speeds_note": "; ".join(f"{c.name}: {kmh(c.case.speed_min)} to {kmh(c.case.speed_max)}" for c in columns),
     }

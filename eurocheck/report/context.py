@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import datetime as dt
+import math
 import os
 
 import numpy as np
@@ -93,41 +94,55 @@ def not_applicable_rows(checks: list[CheckResult]) -> list[dict]:
 def _train_rows(result: AnalysisResult) -> list[dict]:
     rows = []
     for r in result.trains:
-        s = r.sweep
-        acc = s.acceleration_max.max(axis=1)
-        dis = s.displacement_max.max(axis=1)
-        ia, idd = int(np.argmax(acc)), int(np.argmax(dis))
-        rows.append(
-            {
-                "train": r.train.name,
-                "axles": r.train.axle_count,
-                "length": f"{r.train.length:.3f} m",
-                "load": format_quantity(r.train.total_load / 1e3, "kN", 5),
-                "source": r.train.source,
-                "acc_max": format_quantity(acc[ia], "m/s^2", 3),
-                "acc_speed": kmh(s.speeds[ia]),
-                "dis_max": format_quantity(dis[idd] * 1e3, "mm", 3),
-                "dis_speed": kmh(s.speeds[idd]),
-                "static": format_quantity(r.static_displacement.max() * 1e3, "mm", 3),
-                "phi_dyn": f"{r.phi_dyn:.3f}",
-                "phi_dyn_speed": kmh(r.phi_dyn_speed),
-                "static_exact": format_quantity(r.static_deflection_exact * 1e3, "mm", 3),
-                "design_factor": f"{result.design_factor(r):.3f}",
-                "design_deflection": format_quantity(result.design_factor(r) * r.static_deflection_exact * 1e3, "mm", 3),
-                "design_deflection_value": result.design_factor(r) * r.static_deflection_exact,
-                "annex_c": "—" if result.annex_c_factor(r.train) is None else f"{result.annex_c_factor(r.train):.3f} → {format_quantity(result.annex_c_factor(r.train) * r.static_deflection_exact * 1e3, 'mm', 3)}",
-                "resonance": ", ".join(f"{v * 3.6:.0f}" for v in result.resonance_speeds(r.train, 5) if result.case.speed_min <= v <= result.case.speed_max * 1.0000001) or "—",
-                "peaks": ", ".join(f"{v * 3.6:.0f}" for v in _envelope_peaks(s)),
-            }
-        )
+        annex_c = result.annex_c_factor(r.train)
+        row = {
+            "train": r.train.name,
+            "axles": r.train.axle_count,
+            "length": f"{r.train.length:.3f} m",
+            "load": format_quantity(r.train.total_load / 1e3, "kN", 5),
+            "source": r.train.source,
+            "static": format_quantity(r.static_displacement.max() * 1e3, "mm", 3),
+            "static_exact": format_quantity(r.static_deflection_exact * 1e3, "mm", 3),
+            "annex_c": "—" if annex_c is None else f"{annex_c:.3f} → {format_quantity(annex_c * r.static_deflection_exact * 1e3, 'mm', 3)}",
+            "resonance": ", ".join(f"{v * 3.6:.0f}" for v in result.resonance_speeds(r.train, 5) if result.case.speed_min <= v <= result.case.speed_max * 1.0000001) or "—",
+        }
+        row.update(_dynamic_columns(result, r))
+        rows.append(row)
     return rows
+
+
+def _dynamic_columns(result: AnalysisResult, r) -> dict:
+    """The sweep's columns of a train's row; "not computed" where none of its crossings loaded the
+    deck (a TTBI sweep whose every crossing failed: the notes say why), never its zeros."""
+    if not r.loaded.any():
+        absent = dict.fromkeys(("acc_max", "dis_max", "phi_dyn", "design_factor", "design_deflection"), "not computed")
+        return absent | dict.fromkeys(("acc_speed", "dis_speed", "phi_dyn_speed", "peaks"), "—") | {"design_deflection_value": math.nan}
+    speeds = r.sweep.speeds
+    acc, dis = r.speed_maxima("acceleration_max"), r.speed_maxima("displacement_max")
+    ia, idd = int(np.nanargmax(acc)), int(np.nanargmax(dis))
+    design = result.design_factor(r)
+    return {
+        "acc_max": format_quantity(acc[ia], "m/s^2", 3),
+        "acc_speed": kmh(speeds[ia]),
+        "dis_max": format_quantity(dis[idd] * 1e3, "mm", 3),
+        "dis_speed": kmh(speeds[idd]),
+        "phi_dyn": f"{r.phi_dyn:.3f}",
+        "phi_dyn_speed": kmh(r.phi_dyn_speed),
+        "design_factor": f"{design:.3f}",
+        "design_deflection": format_quantity(design * r.static_deflection_exact * 1e3, "mm", 3),
+        "design_deflection_value": design * r.static_deflection_exact,
+        "peaks": ", ".join(f"{v * 3.6:.0f}" for v in _envelope_peaks(speeds, acc)),
+    }
 
 
 def _design_effect(result: AnalysisResult) -> dict:
     """EN 1991-2 6.4.6.5(3) in deflection terms: (1 + phi'_dyn + phi''/2) x train against Phi x LM71."""
-    rows = _train_rows(result)
-    worst = max(rows, key=lambda r: r["design_deflection_value"])
+    rows = [r for r in _train_rows(result) if math.isfinite(r["design_deflection_value"])]
     lm71 = result.lm71.deflection
+    if not rows:
+        return {"phi_double_prime": f"{result.phi_double_prime:.4f}", "lm71": format_quantity(lm71 * 1e3, "mm", 3), "worst_train": "no train loaded the deck", "worst": "not computed",
+                "governs": f"α·{result.lm71.Phi_name.replace('Phi', 'Φ')}·LM71 (no dynamic deflection computed)"}  # fmt: skip
+    worst = max(rows, key=lambda r: r["design_deflection_value"])
     governs = "the dynamic analysis (" + worst["train"] + ")" if worst["design_deflection_value"] > lm71 else f"α·{result.lm71.Phi_name.replace('Phi', 'Φ')}·LM71"
     return {
         "phi_double_prime": f"{result.phi_double_prime:.4f}",
@@ -138,13 +153,14 @@ def _design_effect(result: AnalysisResult) -> dict:
     }
 
 
-def _envelope_peaks(sweep, count: int = 3) -> list[float]:
-    """Speeds of the highest local peaks of a train's acceleration envelope [m/s]."""
-    envelope = sweep.acceleration_max.max(axis=1)
+def _envelope_peaks(speeds: np.ndarray, envelope: np.ndarray, count: int = 3) -> list[float]:
+    """Speeds [m/s] of the highest local peaks of a train's acceleration envelope (NaN where no
+    crossing loaded the deck)."""
+    envelope = np.where(np.isnan(envelope), -np.inf, envelope)
     padded = np.concatenate([[-np.inf], envelope, [-np.inf]])
     peaks = np.nonzero((envelope >= padded[:-2]) & (envelope >= padded[2:]))[0]
     best = peaks[np.argsort(envelope[peaks])[::-1][:count]]
-    return sorted(float(sweep.speeds[i]) for i in best)
+    return sorted(float(speeds[i]) for i in best if np.isfinite(envelope[i]))
 
 
 def _mode_rows(result: AnalysisResult) -> list[dict]:
@@ -214,8 +230,8 @@ def _figures(result: AnalysisResult, checks: list[CheckResult]) -> dict[str, Fig
     curves_a, curves_d = [], []
     for r in result.trains:
         s = r.sweep
-        curves_a.append((r.train.name, s.speeds * 3.6, s.acceleration_max.max(axis=1)))
-        curves_d.append((r.train.name, s.speeds * 3.6, s.displacement_max.max(axis=1) * 1e3))
+        curves_a.append((r.train.name, s.speeds * 3.6, r.speed_maxima("acceleration_max")))  # NaN: a gap where no crossing loaded the deck
+        curves_d.append((r.train.name, s.speeds * 3.6, r.speed_maxima("displacement_max") * 1e3))
     gov_a = acc_limit.governing if acc_limit is not None and acc_limit.governing is not None else None
     figures = {
         "acceleration_envelope": Figure(

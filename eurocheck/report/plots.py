@@ -42,6 +42,24 @@ def _svg(fig) -> str:
     return text[text.index("<svg") :]
 
 
+def _plot_speed_curve(ax, speed: np.ndarray, value: np.ndarray, **style) -> None:
+    """One curve against speed; NaN (no crossing loaded the deck there) leaves a gap, and a value
+    between two gaps shows as a dot instead of vanishing."""
+    value = np.asarray(value, dtype=float)
+    ax.plot(speed, value, marker="." if np.isnan(value).any() else None, markersize=3, **style)
+
+
+def _speed_axis(ax, curves) -> None:
+    """The analysed speeds as the x range even where no curve has a value; where none has any, the
+    axes say so instead of showing an empty frame around zero."""
+    speeds = np.concatenate([np.asarray(speed, dtype=float) for _, speed, _ in curves]) if curves else np.zeros(0)
+    if not any(np.isfinite(np.asarray(value, dtype=float)).any() for _, _, value in curves):
+        if speeds.size:
+            low, high = speeds.min(), speeds.max()
+            ax.set_xlim(low - 5.0, high + 5.0) if low == high else ax.set_xlim(low, high)
+        ax.text(0.5, 0.5, "not computed: no crossing loaded the deck (the notes say why)", transform=ax.transAxes, ha="center", va="center", fontsize=8, color="#555555")
+
+
 def envelope_figure(
     curves: list[tuple[str, np.ndarray, np.ndarray]],
     ylabel: str,
@@ -59,7 +77,8 @@ def envelope_figure(
     fig, ax = plt.subplots(figsize=(6.6, 3.4))
     colours = plt.get_cmap("tab10")
     for i, (name, speed, value) in enumerate(curves):
-        ax.plot(speed, value, color=colours(i % 10), label=_legend_label(name), linestyle="-" if i < 10 else "--")
+        _plot_speed_curve(ax, speed, value, color=colours(i % 10), label=_legend_label(name), linestyle="-" if i < 10 else "--")
+    _speed_axis(ax, curves)
     if limit is not None:
         ax.axhline(limit, color="#b00020", linestyle="--", linewidth=1.2, label=limit_label)
     if governing is not None:
@@ -100,7 +119,8 @@ def overlay_figure(curves: list[tuple[str, np.ndarray, np.ndarray]], ylabel: str
     fig, ax = plt.subplots(figsize=(6.6, 3.4))
     colours = plt.get_cmap("tab10")
     for i, (name, speed, value) in enumerate(curves):
-        ax.plot(speed, value, color=colours(i % 10), label=_legend_label(name))
+        _plot_speed_curve(ax, speed, value, color=colours(i % 10), label=_legend_label(name))
+    _speed_axis(ax, curves)
     styles = ["--", "-.", ":", (0, (5, 1))]
     seen = {}
     for label, value in limits:
