@@ -45,17 +45,23 @@ class TrainResponse:
     phi_dyn_speed: float  # [m/s]
     static_deflection_exact: float  # largest static deflection at the output points, full static model [m]
     ttbi: TTBIEnvelope | None = None  # wheel and carbody maxima, method = "ttbi"
+    deck_held: bool = False  # ttbi.bridge = "rigid": the deck was held rigid, its sweep holds no response
 
     @property
     def loaded(self) -> np.ndarray:
-        """Per speed: the sweep holds a deck response (False where every TTBI crossing left the deck
-        unloaded: its maxima there are zeros, not responses)."""
+        """Per speed: a crossing loaded the deck (False where every TTBI crossing failed: the
+        maxima there are zeros, not responses)."""
         return np.ones(self.sweep.speeds.size, dtype=bool) if self.ttbi is None else self.ttbi.loaded
+
+    @property
+    def deck_computed(self) -> np.ndarray:
+        """Per speed: the sweep holds a deck response (loaded, and the deck not held rigid)."""
+        return self.loaded & (not self.deck_held)
 
     def speed_maxima(self, attribute: str) -> np.ndarray:
         """Per speed the largest of the sweep's `attribute` ("acceleration_max", "displacement_max")
         over the output points; NaN where the sweep holds no deck response."""
-        return np.where(self.loaded, getattr(self.sweep, attribute).max(axis=1), np.nan)
+        return np.where(self.deck_computed, getattr(self.sweep, attribute).max(axis=1), np.nan)
 
 
 @dataclass(frozen=True)
@@ -185,7 +191,7 @@ def _ttbi_responses(bridge: BridgeModel, case: Case, speeds: np.ndarray, points:
         for k, (train, (profiles, sigmas, target)) in enumerate(zip(case.trains, runs)):
             mine = itertools.islice(outcomes, speeds.size * len(profiles))
             result = ttbi.ttbi_envelope(case.vehicles[k].name, setups[k].points, speeds, profiles, sigmas, target, settings.irregularity, settings.seed, mine)
-            response = _ttbi_train_response(bridge, train, result, points)
+            response = _ttbi_train_response(bridge, train, result, points, held=settings.bridge == "rigid")
             for key, found in result.governing.items():
                 value = _governing_value(response, key)
                 if found is not None and (key not in governing or value > governing[key][0]):
@@ -249,15 +255,16 @@ def crossing_piece(setups, piece):
     return crossing_outcome_3d(setups[k], speed, profile)
 
 
-def _ttbi_train_response(bridge: BridgeModel, train: AxleTrain, result, points: np.ndarray) -> TrainResponse:
+def _ttbi_train_response(bridge: BridgeModel, train: AxleTrain, result, points: np.ndarray, held: bool) -> TrainResponse:
+    """`held`: the deck held rigid (ttbi.bridge = "rigid"), so that no deck response exists."""
     static = bridge.train_static_maxima(train, points, modal=True)
     exact = float(bridge.train_static_maxima(train, points, modal=False).max())
-    loaded = result.envelope.loaded
-    if not loaded.any():  # no crossing loaded the deck: phi'_dyn is not computed (NaN), not -1
-        return TrainResponse(train, result.sweep, static, math.nan, math.nan, exact, result.envelope)
-    ratio = np.where(loaded[:, None], result.sweep.displacement_max / static[None, :], -np.inf)
+    computed = result.envelope.loaded & (not held)
+    if not computed.any():  # no deck response: phi'_dyn is not computed (NaN), not -1
+        return TrainResponse(train, result.sweep, static, math.nan, math.nan, exact, result.envelope, held)
+    ratio = np.where(computed[:, None], result.sweep.displacement_max / static[None, :], -np.inf)
     i, _ = np.unravel_index(np.argmax(ratio), ratio.shape)
-    return TrainResponse(train, result.sweep, static, float(ratio.max() - 1.0), float(result.sweep.speeds[i]), exact, result.envelope)
+    return TrainResponse(train, result.sweep, static, float(ratio.max() - 1.0), float(result.sweep.speeds[i]), exact, result.envelope, held)
 
 
 def _moving_load_responses(bridge: BridgeModel, case: Case, speeds: np.ndarray, points: np.ndarray, workers: int, progress) -> list[TrainResponse]:

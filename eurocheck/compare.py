@@ -106,20 +106,19 @@ def rows(columns: list[Column]) -> list[dict]:
 
 def key_responses(column: Column) -> dict:
     """The numbers that explain a verdict, in SI units (speeds in km/h); the deck's maxima None
-    (with their train and speed) where no crossing loaded the deck."""
+    (with their train and speed) where no sweep holds a deck response (TrainResponse.speed_maxima)."""
     result = column.result
     keys = {"n0_Hz": result.n0, "damping_ratio": result.damping.ratio}
-    for name, attribute in (("deck_acceleration", "acceleration_max"), ("deck_displacement", "displacement_max")):
+    for prefix, attribute, value_key in (("deck_acceleration", "acceleration_max", "deck_acceleration_max"), ("deck_displacement", "displacement_max", "deck_displacement_max_m")):
         train, i, value = None, None, -np.inf
         for r in result.trains:
             per_speed = r.speed_maxima(attribute)
             if np.any(np.isfinite(per_speed)) and np.nanmax(per_speed) > value:
                 train, i = r, int(np.nanargmax(per_speed))
                 value = float(per_speed[i])
-        unit = "_max" if name == "deck_acceleration" else "_max_m"
-        keys[name + unit] = None if train is None else value
-        keys[name + "_train"] = None if train is None else train.train.name
-        keys[name + "_speed_kmh"] = None if train is None else round(float(train.sweep.speeds[i]) * 3.6, 6)
+        keys[value_key] = None if train is None else value
+        keys[prefix + "_train"] = None if train is None else train.train.name
+        keys[prefix + "_speed_kmh"] = None if train is None else round(float(train.sweep.speeds[i]) * 3.6, 6)
     keys["deflection_lm71_m"] = result.lm71.deflection
     return keys
 

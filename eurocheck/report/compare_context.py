@@ -91,11 +91,11 @@ def _envelope_figure(columns: list[Column], mode: str) -> Figure:
             speeds = np.unique(np.concatenate([r.sweep.speeds for r in column.result.trains]))
             envelope = np.full(speeds.size, np.nan)
             for r in column.result.trains:
-                loaded = r.loaded
-                if loaded.any():  # interpolated over the loaded speeds only, not outside them
-                    inside = (speeds >= r.sweep.speeds[loaded].min()) & (speeds <= r.sweep.speeds[loaded].max())
-                    values = np.interp(speeds, r.sweep.speeds[loaded], r.speed_maxima("acceleration_max")[loaded])
-                    envelope = np.fmax(envelope, np.where(inside, values, np.nan))
+                # np.interp carries a NaN (no deck response at that speed) to the speeds beside it:
+                # a failed speed stays a gap; outside the train's own speeds it has no value either
+                inside = (speeds >= r.sweep.speeds.min()) & (speeds <= r.sweep.speeds.max())
+                values = np.interp(speeds, r.sweep.speeds, r.speed_maxima("acceleration_max"))
+                envelope = np.fmax(envelope, np.where(inside, values, np.nan))
             curves.append((column.name, speeds * 3.6, envelope))
     for column in columns:
         for check in column.checks:

@@ -9,7 +9,7 @@ import os
 import numpy as np
 
 from eurocheck import __version__
-from eurocheck.analysis import AnalysisResult
+from eurocheck.analysis import AnalysisResult, TrainResponse
 from eurocheck.checks.evaluate import NOT_APPLICABLE, CheckResult, verdict
 from eurocheck.checks.quantities import QUANTITIES, Record
 from eurocheck.checks.rules import RuleSet
@@ -111,10 +111,10 @@ def _train_rows(result: AnalysisResult) -> list[dict]:
     return rows
 
 
-def _dynamic_columns(result: AnalysisResult, r) -> dict:
-    """The sweep's columns of a train's row; "not computed" where none of its crossings loaded the
-    deck (a TTBI sweep whose every crossing failed: the notes say why), never its zeros."""
-    if not r.loaded.any():
+def _dynamic_columns(result: AnalysisResult, r: TrainResponse) -> dict:
+    """The sweep's columns of a train's row; "not computed" where the sweep holds no deck response
+    (every TTBI crossing failed, the notes say why; or ttbi.bridge = "rigid"), never its zeros."""
+    if not r.deck_computed.any():
         absent = dict.fromkeys(("acc_max", "dis_max", "phi_dyn", "design_factor", "design_deflection"), "not computed")
         return absent | dict.fromkeys(("acc_speed", "dis_speed", "phi_dyn_speed", "peaks"), "—") | {"design_deflection_value": math.nan}
     speeds = r.sweep.speeds
@@ -136,21 +136,21 @@ def _dynamic_columns(result: AnalysisResult, r) -> dict:
 
 
 def _design_effect(result: AnalysisResult) -> dict:
-    """EN 1991-2 6.4.6.5(3) in deflection terms: (1 + phi'_dyn + phi''/2) x train against Phi x LM71."""
-    rows = [r for r in _train_rows(result) if math.isfinite(r["design_deflection_value"])]
+    """EN 1991-2 6.4.6.5(3) in deflection terms: (1 + phi'_dyn + phi''/2) x train against Phi x LM71;
+    a train without a computed deck response is named, and decides nothing."""
+    rows = _train_rows(result)
+    computed = [r for r in rows if math.isfinite(r["design_deflection_value"])]
+    missing = [r["train"] for r in rows if not math.isfinite(r["design_deflection_value"])]
     lm71 = result.lm71.deflection
-    if not rows:
-        return {"phi_double_prime": f"{result.phi_double_prime:.4f}", "lm71": format_quantity(lm71 * 1e3, "mm", 3), "worst_train": "no train loaded the deck", "worst": "not computed",
-                "governs": f"α·{result.lm71.Phi_name.replace('Phi', 'Φ')}·LM71 (no dynamic deflection computed)"}  # fmt: skip
-    worst = max(rows, key=lambda r: r["design_deflection_value"])
-    governs = "the dynamic analysis (" + worst["train"] + ")" if worst["design_deflection_value"] > lm71 else f"α·{result.lm71.Phi_name.replace('Phi', 'Φ')}·LM71"
-    return {
-        "phi_double_prime": f"{result.phi_double_prime:.4f}",
-        "lm71": format_quantity(lm71 * 1e3, "mm", 3),
-        "worst_train": worst["train"],
-        "worst": worst["design_deflection"],
-        "governs": governs,
-    }
+    lm71_name = f"α·{result.lm71.Phi_name.replace('Phi', 'Φ')}·LM71"
+    effect = {"phi_double_prime": f"{result.phi_double_prime:.4f}", "lm71": format_quantity(lm71 * 1e3, "mm", 3)}
+    if not computed:
+        return effect | {"worst_train": "no train's deck response was computed", "worst": "not computed", "conclusion": "not decided, as no dynamic deflection was computed."}
+    worst = max(computed, key=lambda r: r["design_deflection_value"])
+    governs = "the dynamic analysis (" + worst["train"] + ")" if worst["design_deflection_value"] > lm71 else lm71_name
+    if missing and governs == lm71_name:
+        governs = f"{lm71_name} (of the trains computed; not computed: {', '.join(missing)})"
+    return effect | {"worst_train": worst["train"], "worst": worst["design_deflection"], "conclusion": f"{governs} governs."}
 
 
 def _envelope_peaks(speeds: np.ndarray, envelope: np.ndarray, count: int = 3) -> list[float]:

@@ -43,21 +43,24 @@ def _svg(fig) -> str:
 
 
 def _plot_speed_curve(ax, speed: np.ndarray, value: np.ndarray, **style) -> None:
-    """One curve against speed; NaN (no crossing loaded the deck there) leaves a gap, and a value
+    """One curve against speed; a non-finite value (not computed there) leaves a gap, and a value
     between two gaps shows as a dot instead of vanishing."""
     value = np.asarray(value, dtype=float)
-    ax.plot(speed, value, marker="." if np.isnan(value).any() else None, markersize=3, **style)
+    ax.plot(speed, value, marker="." if not np.isfinite(value).all() else None, markersize=3, **style)
 
 
 def _speed_axis(ax, curves) -> None:
     """The analysed speeds as the x range even where no curve has a value; where none has any, the
     axes say so instead of showing an empty frame around zero."""
+    if any(np.isfinite(np.asarray(value, dtype=float)).any() for _, _, value in curves):
+        return
     speeds = np.concatenate([np.asarray(speed, dtype=float) for _, speed, _ in curves]) if curves else np.zeros(0)
-    if not any(np.isfinite(np.asarray(value, dtype=float)).any() for _, _, value in curves):
-        if speeds.size:
-            low, high = speeds.min(), speeds.max()
-            ax.set_xlim(low - 5.0, high + 5.0) if low == high else ax.set_xlim(low, high)
-        ax.text(0.5, 0.5, "not computed: no crossing loaded the deck (the notes say why)", transform=ax.transAxes, ha="center", va="center", fontsize=8, color="#555555")
+    if speeds.size:
+        low, high = speeds.min(), speeds.max()
+        if low == high:
+            low, high = low - 5.0, high + 5.0
+        ax.set_xlim(low, high)
+    ax.text(0.5, 0.5, "not computed at any speed (the notes say why)", transform=ax.transAxes, ha="center", va="center", fontsize=8, color="#555555")
 
 
 def envelope_figure(

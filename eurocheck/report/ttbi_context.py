@@ -51,8 +51,9 @@ def ttbi_section(result: AnalysisResult, checks: list[CheckResult]) -> dict:
             step += f" The governing crossings of the deck acceleration, the unloading, Nadal, the guiding forces and the Messina coefficients run again with half the step move their maxima by at most ({each})."
         else:
             step += f" The governing crossing ({check['train']} at {check['speed_kmh']:.0f} km/h) run again with half the step moves its maxima by {100 * check['relative_change']:.3f} %."
-    curves_u = [(r.train.name, r.sweep.speeds * 3.6, r.ttbi.wheel_unloading) for r in result.trains]
-    curves_c = [(r.train.name, r.sweep.speeds * 3.6, r.ttbi.carbody_acceleration) for r in result.trains]
+    # a speed whose every crossing failed has no maxima (gaps in the figures, not zeros)
+    curves_u = [(r.train.name, r.sweep.speeds * 3.6, np.where(r.loaded, r.ttbi.wheel_unloading, np.nan)) for r in result.trains]
+    curves_c = [(r.train.name, r.sweep.speeds * 3.6, np.where(r.loaded, r.ttbi.carbody_acceleration, np.nan)) for r in result.trains]
     unloading_limits = [c.limit for c in checks if c.rule.quantity == "wheel_unloading" and c.limit is not None]
     comfort_limits = [c.limit for c in checks if c.rule.quantity == "carbody_acceleration" and c.limit is not None]
     figures = {
