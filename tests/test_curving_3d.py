@@ -266,9 +266,11 @@ def _problems(write_toml, text):
 @pytest.mark.parametrize(
     "text, key, expected, found",
     [
-        (TTBI_3D + 'cant = "100 mm"\n', "ttbi.cant", "only with a curve: ttbi.curve_radius", "cant without curve_radius"),
-        (TTBI_3D + 'curve_direction = "left"\n', "ttbi.curve_direction", "only with a curve: ttbi.curve_radius", "without curve_radius"),
+        (TTBI_3D + 'cant = "100 mm"\n', "ttbi.cant", "only with a curve: ttbi.curve_radius", "cant without a curve"),
+        (TTBI_3D + 'curve_direction = "left"\n', "ttbi.curve_direction", "only with a curve: ttbi.curve_radius", "without a curve"),
         (TTBI_3D + 'curve_radius = "0 m"\n', "ttbi.curve_radius", "between 100 m and 1000 km", "'0 m'"),
+        (TTBI_3D + 'curve_radius = "straight"\ncant = "100 mm"\n', "ttbi.cant", "only with a curve", "cant without a curve"),
+        (TTBI_3D + 'curve_radius = "level"\n', "ttbi.curve_radius", 'or "straight"', "'level'"),
         (TTBI_3D + 'curve_radius = "-800 m"\n', "ttbi.curve_radius", "between 100 m and 1000 km", "'-800 m'"),
         (TTBI_3D + 'curve_radius = "800 m"\ncant = "2 m"\n', "ttbi.cant", "between 0 mm and 300 mm", "'2 m'"),
         (TTBI_3D + 'curve_radius = "800 m"\ncant = "100"\n', "ttbi.cant", "a length", "'100'"),
@@ -313,7 +315,8 @@ def _on_curved_line(text, line):
 def test_the_3d_model_runs_the_lines_curve_and_says_so(write_toml):
     """Without ttbi.curve_radius the 3D TTBI runs line.radius with line.cant (recorded as defaults
     that name the line); ttbi.cant and curve_direction apply to the line's curve; ttbi.curve_radius
-    replaces it and says so; the vertical model records that it runs straight."""
+    replaces it and says so, "straight" runs none; the vertical model records that it runs
+    straight."""
     case = load(write_toml(_on_curved_line(TTBI_3D, 'radius = "1200 m"\ncant = "120 mm"')))
     settings = {s.key: s for s in case.settings}
     assert curve_of(case.ttbi) == Curve(1200.0, 0.12)
@@ -327,6 +330,9 @@ def test_the_3d_model_runs_the_lines_curve_and_says_so(write_toml):
     own = load(write_toml(_on_curved_line(TTBI_3D + 'curve_radius = "3000 m"\n', 'radius = "1200 m"\ncant = "120 mm"')))
     assert curve_of(own.ttbi) == Curve(3000.0, 0.0)
     assert "replaces line.radius 1200 m" in {s.key: s for s in own.settings}["ttbi.curve_radius"].note
+    straight = load(write_toml(_on_curved_line(TTBI_3D + 'curve_radius = "straight"\n', 'radius = "1200 m"\ncant = "120 mm"')))
+    note = {s.key: s for s in straight.settings}["ttbi.curve_radius"]
+    assert curve_of(straight.ttbi) is None and (note.text, note.origin) == ("straight", "input") and "not run" in note.note
     vertical = load(write_toml(_on_curved_line(TTBI_3D.replace('"3d"', '"vertical"'), 'radius = "1200 m"')))
     note = {s.key: s for s in vertical.settings}["ttbi.curve_radius"]
     assert note.text == "straight" and "not applied" in note.note and curve_of(vertical.ttbi) is None

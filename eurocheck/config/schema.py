@@ -28,22 +28,27 @@ def problem(expected: str, found: str, key: str = "") -> PydanticCustomError:
     return PydanticCustomError("eurocheck", "{found}", {"expected": expected, "found": found, "key": key})
 
 
-def _quantity(kind: units.Kind, what: str, low: str, high: str, example: str = ""):
+def _quantity(kind: units.Kind, what: str, low: str, high: str, example: str = "", word: str | None = None):
     """A field given as a quantity string of `kind`, held as its SI magnitude, which must lie in
-    the plausible range `low` to `high` (inclusive; written with units, as the docs show them)."""
+    the plausible range `low` to `high` (inclusive; written with units, as the docs show them);
+    `word`: a text the field also takes, held as given."""
     bounds = Range(what, kind, low, high, example)
+    expected = bounds.expected + (f', or "{word}"' if word is not None else "")
 
-    def parse(value: object) -> float:
+    def parse(value: object) -> float | str:
+        if word is not None and value == word:
+            return word
         try:
             number = units.parse_quantity(value, kind)
         except units.QuantityError as exc:
-            raise problem(bounds.expected, str(exc)) from None
+            raise problem(expected, str(exc)) from None
         if not bounds.holds(number):
-            raise problem(bounds.expected, bounds.found(value, number))
+            raise problem(expected, bounds.found(value, number))
         return number
 
-    extra = {"kind": kind.name, "example": bounds.sample, "expected": bounds.expected}
-    return Annotated[float, BeforeValidator(parse), bounds, Field(json_schema_extra=extra)]
+    extra = {"kind": kind.name, "example": bounds.sample, "expected": expected}
+    held = float if word is None else float | Literal[word]
+    return Annotated[held, BeforeValidator(parse), bounds, Field(json_schema_extra=extra)]
 
 
 def _non_blank(value: str) -> str:
@@ -460,7 +465,8 @@ class TTBI(_Section):
     cars: list[CustomCars] = []
     wheel_rail: Optional[WheelRailInput] = None
     #: model = "3d": a constant curve with cant over the whole model (absent: straight track)
-    curve_radius: Optional[_quantity(units.LENGTH, "a curve radius of the TTBI track", "100 m", "1000 km", "3000 m")] = None
+    #: "straight": straight track on a curved line (absent: line.radius with model = "3d")
+    curve_radius: Optional[_quantity(units.LENGTH, "a curve radius of the TTBI track", "100 m", "1000 km", "3000 m", word="straight")] = None
     curve_direction: Literal["right", "left"] = "right"
     cant: Optional[_quantity(units.LENGTH, "a cant of the TTBI track", "0 mm", "300 mm", "100 mm")] = None
     #: model = "3d": search each vehicle train's linear critical speed (hunting) on straight track

@@ -13,6 +13,7 @@ import numpy as np
 
 from eurocheck.config import schema
 from eurocheck.config.input_context import InputContext
+from eurocheck.config.magnitudes import bounded_quantities
 from eurocheck.config.train_inputs import TrainSet
 from eurocheck.config.wheel_rail_inputs import resolve_wheel_rail
 from eurocheck.errors import InputError, Problem
@@ -116,17 +117,22 @@ def _resolve_curve(ctx: InputContext, ttbi: schema.TTBI, line: schema.Line) -> s
     3D model runs the line's curve (line.radius with line.cant) where the line has one: the bridge
     stands in that curve, and its running safety is checked there."""
     given = ctx.raw.get("ttbi", {})
+    straight = ttbi.curve_radius == "straight"
     if ttbi.curve_radius is None and line.radius is not None and ttbi.model == "3d":
         return _line_curve(ctx, ttbi, line)
-    if ttbi.curve_radius is None:
+    if ttbi.curve_radius is None or straight:
         for key in ("cant", "curve_direction"):
             if key in given:
-                ctx.problem(f"ttbi.{key}", f"ttbi.{key} only with a curve: ttbi.curve_radius, or line.radius with model = '3d' (a straight track has no {'cant' if key == 'cant' else 'direction'})", f"{key} without curve_radius")
-        if ttbi.model == "3d":
-            ctx.record("ttbi.curve_radius", "straight", True, "no curve")
-        elif line.radius is not None:
-            ctx.record("ttbi.curve_radius", "straight", True, f"line.radius {line.radius:g} m is not applied to the TTBI: the vertical-plane model has no lateral freedom to carry the centrifugal force or the cant (model = '3d' runs the line's curve)")
-        return ttbi
+                ctx.problem(f"ttbi.{key}", f"ttbi.{key} only with a curve: ttbi.curve_radius, or line.radius with model = '3d' (a straight track has no {'cant' if key == 'cant' else 'direction'})", f"{key} without a curve")
+        if line.radius is None:
+            note = "no curve"
+        elif ttbi.model != "3d":
+            note = f"line.radius {line.radius:g} m is not applied to the TTBI: the vertical-plane model has no lateral freedom to carry the centrifugal force or the cant (model = '3d' runs the line's curve)"
+        else:
+            note = f"straight track, as asked: line.radius {line.radius:g} m is not run by the TTBI"
+        if ttbi.model == "3d" or line.radius is not None or straight:
+            ctx.record("ttbi.curve_radius", "straight", not straight, note)
+        return ttbi.model_copy(update={"curve_radius": None}) if straight else ttbi
     if ttbi.model != "3d":
         ctx.problem("ttbi.curve_radius", "a curve only with ttbi.model = '3d' (the vertical-plane model has no lateral freedom to carry the centrifugal force or the cant)", f"curve_radius = {ttbi.curve_radius:g} m with model = 'vertical'")
         return ttbi
@@ -140,12 +146,12 @@ def _line_curve(ctx: InputContext, ttbi: schema.TTBI, line: schema.Line) -> sche
     """model = '3d' without ttbi.curve_radius on a curved line: the line's radius, and its cant
     unless ttbi.cant is given."""
     if line.radius < _TTBI_CURVE_MIN:
-        ctx.problem("line.radius", f"at least {_TTBI_CURVE_MIN:g} m for the 3D TTBI, which runs the line's curve (or set ttbi.curve_radius)", f"{line.radius:g} m")
+        ctx.problem("line.radius", f"at least {_TTBI_CURVE_MIN:g} m for the 3D TTBI, which runs the line's curve (or set ttbi.curve_radius, \"straight\" for straight track)", f"{line.radius:g} m")
         return ttbi
     cant_given = "cant" in ctx.raw.get("ttbi", {})
     cant = ttbi.cant if cant_given else line.cant
     ttbi = ttbi.model_copy(update={"curve_radius": line.radius, "cant": cant})
-    ctx.record("ttbi.curve_radius", f"{line.radius:g} m", True, "line.radius, run by the 3D TTBI constant over the whole model, on and off the bridge (quasi-static curving in the track-following frame); ttbi.curve_radius sets another")
+    ctx.record("ttbi.curve_radius", f"{line.radius:g} m", True, "line.radius, run by the 3D TTBI constant over the whole model, on and off the bridge (quasi-static curving in the track-following frame); ttbi.curve_radius sets another, \"straight\" none")
     cant_note = "given in [ttbi]" if cant_given else ("line.cant" if line.cant is not None else "none given (line.cant or ttbi.cant): no cant")
     _record_curve_side(ctx, ttbi, f"the outer rail's height over the inner one across the rail-centre distance; {cant_note}", cant_default=not cant_given)
     return ttbi
