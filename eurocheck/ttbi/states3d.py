@@ -218,9 +218,11 @@ def _settled_curving_state(vehicle: Vehicle3D, contact: ContactTables, loads: np
     """steady_curving_state where the continuation stalls (wheelsets running into their flanges,
     whose steep contact forces leave Newton without a descent direction near the solution): the
     vehicle runs under the whole curve's loads on rigid rails from the continuation's last
-    solution, by the crossing's own kernel, for SETTLE_CHUNK seconds at a time; after each chunk
-    Newton polishes the state it reached (its basin contains the solution once the suspension's
-    transient has decayed). The result is Newton's solution, as without the fallback."""
+    solution, by the crossing's own kernel, for SETTLE_CHUNK seconds; Newton then polishes the
+    state it reached (its basin contains the solution once the suspension's transient has
+    decayed); if it fails, another chunk from that state, started at rest (the kernel returns
+    displacements only), up to SETTLE_CHUNKS. The result is Newton's solution, as without the
+    fallback."""
     from eurocheck.ttbi.crossing3d import Bridge3D, crossing3d
 
     nowhere = Bridge3D(np.ones(1), np.zeros(1), np.array([0.0, 1.0]), np.zeros((4, 1, 4, 1)), 1.0, False)  # every shape zero: rigid ground
