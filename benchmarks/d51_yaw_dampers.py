@@ -2,11 +2,12 @@
 (its two high-quality realisations, rigid rails, the 1:40 cone), HSLM-A3 as in the catalogue
 (D5.1 Tables 6-10 give no yaw damper) and with a linear yaw damper on every bogie, one each side
 1.3 m from the axis at the secondary suspension's height [assumed]: the maxima of the unloading,
-Nadal and the sum of guiding forces while on the deck.
+Nadal and the sum of guiding forces while on the deck, and the train's linear critical speed with
+this wheel-rail pair (ttbi.critical_speed, searched up to 1.5 x 390 km/h).
 
 A sensitivity run, not a timing: the catalogue trains take no yaw damper through bridge.toml, so
 the script replaces vehicles.HSLM_3D before the example is loaded. Run as
-`python benchmarks/d51_yaw_dampers.py` (about 30 s per damper value, one core).
+`python benchmarks/d51_yaw_dampers.py` (about a minute per damper value, one core).
 """
 
 from __future__ import annotations
@@ -22,9 +23,9 @@ SEMI_SPACING = 1.3  # [m] [assumed]
 
 
 def at_390_kmh(folder: Path) -> Path:
-    """The example restricted to 390 km/h, without the critical-speed search."""
+    """The example restricted to 390 km/h."""
     text = EXAMPLE.read_text(encoding="utf-8")
-    for old, new in (('speed_min = "380 km/h"', 'speed_min = "390 km/h"'), ('speed_max = "400 km/h"', 'speed_max = "390 km/h"'), ("critical_speed = true", "critical_speed = false")):
+    for old, new in (('speed_min = "380 km/h"', 'speed_min = "390 km/h"'), ('speed_max = "400 km/h"', 'speed_max = "390 km/h"')):
         if old not in text:
             raise SystemExit(f"{EXAMPLE}: the line {old!r} is no longer there; update this script")
         text = text.replace(old, new)
@@ -33,7 +34,7 @@ def at_390_kmh(folder: Path) -> Path:
     return path
 
 
-def maxima(path: Path, yaw_damping: float) -> tuple[float, float, float]:
+def maxima(path: Path, yaw_damping: float) -> tuple[float, float, float, str]:
     from eurocheck import analysis
     from eurocheck.config.loader import load
     from eurocheck.ttbi import vehicles
@@ -48,16 +49,18 @@ def maxima(path: Path, yaw_damping: float) -> tuple[float, float, float]:
         vehicles.HSLM_3D = catalogue
     ttbi = result.trains[0].ttbi
     values = ttbi.running_safety.values
-    return float(ttbi.wheel_unloading.max()), float(values["nadal"].max()), float(values["guiding_force_sum"].max())
+    hunting = result.vehicle_critical_speeds[0]
+    critical = f"{3.6 * hunting.speed:.0f} km/h" if hunting.speed is not None else hunting.finding
+    return float(ttbi.wheel_unloading.max()), float(values["nadal"].max()), float(values["guiding_force_sum"].max()), critical
 
 
 def main() -> None:
     with tempfile.TemporaryDirectory() as folder:
         path = at_390_kmh(Path(folder))
-        print("yaw damping [kN s/m per damper] | unloading | Nadal Y/Q | sum Y (2 m) [kN]")
+        print("yaw damping [kN s/m per damper] | unloading | Nadal Y/Q | sum Y (2 m) [kN] | critical speed")
         for c in DAMPING:
-            unloading, nadal, guiding = maxima(path, c)
-            print(f"{c / 1e3:>31.0f} | {unloading:9.3f} | {nadal:9.3f} | {guiding / 1e3:16.1f}")
+            unloading, nadal, guiding, critical = maxima(path, c)
+            print(f"{c / 1e3:>31.0f} | {unloading:9.4f} | {nadal:9.4f} | {guiding / 1e3:16.2f} | {critical}")
 
 
 if __name__ == "__main__":
