@@ -49,8 +49,8 @@ _TRACK_NOTES_3D = {
 }
 
 
-#: the lower end of ttbi.curve_radius's range (schema.TTBI): the 3D model's curves
-_TTBI_CURVE_MIN = 100.0
+#: the lower end of ttbi.curve_radius's range (schema.TTBI): the 3D model's curves [m]
+_TTBI_CURVE_MIN = dict(bounded_quantities(schema.TTBI))["curve_radius"].low_si
 
 _MODEL_NOTES = {
     "vertical": "vertical plane: one averaged rail, vehicles in bounce and pitch",
