@@ -74,7 +74,7 @@ def _governing_note(columns: list[Column]) -> str:
 
 def _peak(value: float | None, unit: str, train: str | None, speed_kmh: float | None) -> str:
     if value is None:
-        return "not computed (no crossing loaded the deck: the notes say why)"
+        return "not computed (no deck response: the notes say why)"
     return f"{value:.3g} {unit} ({train} at {speed_kmh:.0f} km/h)"
 
 
