@@ -8,6 +8,10 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = sorted(p.parent for p in (ROOT / "examples").glob("*/bridge.toml"))
 
+#: The tests that share the examples' analyses (sharing_example_analyses) run in one process
+#: under pytest-xdist (--dist loadgroup): spread over several, each would compute them again.
+SHARES_EXAMPLE_ANALYSES = pytest.mark.xdist_group("example_analyses")
+
 #: analysis.run's results of the examples' cases, by the SHA-256 of the pickled case
 _EXAMPLE_ANALYSES: dict[str, object] = {}
 

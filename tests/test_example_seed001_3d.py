@@ -18,7 +18,7 @@ from click.testing import CliRunner
 
 from eurocheck.cli import check
 from eurocheck.ttbi import freight_wagon
-from conftest import ROOT, sharing_example_analyses
+from conftest import ROOT, SHARES_EXAMPLE_ANALYSES, sharing_example_analyses
 
 FOLDER = ROOT / "examples" / "seed001-truss-3d"
 
@@ -113,6 +113,7 @@ VERDICTS = {
 }
 
 
+@SHARES_EXAMPLE_ANALYSES
 def test_crossing_verdict_per_rule(crossing):
     """Seed 001's own criteria (section 2.7) pass over 40-120 km/h: Nadal 0.41 <= q0 = 1.337 (eq. 5 for
     delta 75 deg, mu 0.4; the seed's 1.34, eq. 7) and unloading 0.84 <= 0.9 (eq. 4), while EN 14363's
@@ -128,6 +129,7 @@ def test_crossing_verdict_per_rule(crossing):
     assert crossing["ttbi"]["time_step_check"]["relative_change"] < 0.01
 
 
+@SHARES_EXAMPLE_ANALYSES
 def test_crossing_lateral_response_per_speed(crossing):
     """Per speed, 40-120 km/h (seed 001 section 2.6): the lateral deck acceleration at midspan peaks at
     80 km/h, where the worn car's kinematic hunting frequency V / 13.07 m meets the loaded lateral mode

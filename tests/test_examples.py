@@ -15,7 +15,9 @@ import pytest
 from click.testing import CliRunner
 
 from eurocheck.cli import check
-from conftest import EXAMPLES, ROOT
+from conftest import EXAMPLES, ROOT, SHARES_EXAMPLE_ANALYSES
+
+pytestmark = SHARES_EXAMPLE_ANALYSES
 
 # folder: (verdict, {check id: (status, value, governing train, speed_kmh)}); None where not evaluated
 EXPECTED = {

@@ -5,7 +5,7 @@ import json
 
 import pytest
 from click.testing import CliRunner
-from conftest import MINIMAL, ROOT
+from conftest import MINIMAL, ROOT, SHARES_EXAMPLE_ANALYSES
 
 from eurocheck.cli import check, compare_command
 
@@ -66,6 +66,7 @@ def test_d51_tabulated_ei_changes_the_critical_train_at_25_and_30_m_only(span, t
 D51_AT_384 = {10: (3.854, "HSLM-A6", 384.0), 15: (4.055, "HSLM-A6", 381.0), 20: (4.022, "HSLM-A1", 384.0)}
 
 
+@SHARES_EXAMPLE_ANALYSES
 @pytest.mark.parametrize("span", sorted(D51_AT_384))
 def test_d51_short_spans_fail_only_because_the_range_goes_to_400_kmh(span, tmp_path, shared_example_analyses):
     """examples/d51-slab-10m, -15m, -20m: the 5 m/s2 ballastless limit fails in the 150-400 km/h range

@@ -11,7 +11,7 @@ from eurocheck.checks import selection
 from eurocheck.checks.evaluate import FAIL, NOT_APPLICABLE, NOT_EVALUATED, PASS, evaluate
 from eurocheck.cli import check, compare_command, rules
 from eurocheck.config.loader import load
-from conftest import EXAMPLES, MINIMAL, ROOT
+from conftest import EXAMPLES, MINIMAL, ROOT, SHARES_EXAMPLE_ANALYSES
 
 USER_RULES = """
 [ruleset]
@@ -156,6 +156,7 @@ def test_variant_mistake_names_the_variant(write_toml):
     assert "[variants[0] (bad): bridge.span] expected a span between 1 m and 3500 m (a length" in " ".join(run.output.split())
 
 
+@SHARES_EXAMPLE_ANALYSES
 def test_every_shipped_rule_is_evaluated_by_an_example(shared_example_analyses):
     """Each shipped rule gives PASS or FAIL on at least one example, unless its response needs a
     solver this version lacks: then it is NOT EVALUATED, with the reason, on every example."""
