@@ -105,11 +105,24 @@ def test_the_report_states_it(write_toml):
 
 
 def test_a_pair_that_cannot_be_linearised_is_not_evaluated_and_said(write_toml):
-    """A 0.3 cone on 60E1 inclined 1:20: the centred contact's ellipse lies outside Kalker's table
-    (a/b above 10), so the linear model's creep coefficients do not exist there; the search is
-    "not evaluated", with the reason, and the note says so (it was an exception out of the analysis)."""
-    case = load(write_toml(CASE.replace('conicity = "1:20"', 'conicity = 0.3\nrail_inclination = "1:20"')))
+    """A 0.5 cone on 60E1 inclined 1:20: the centred contact lies on the rail's gauge corner and its
+    ellipse outside Kalker's table (a/b = 10.25, above 10), so the linear model's creep coefficients
+    do not exist there; the search is "not evaluated", with the reason, and the note says so (it was
+    an exception out of the analysis)."""
+    case = load(write_toml(CASE.replace('conicity = "1:20"', 'conicity = 0.5\nrail_inclination = "1:20"')))
     found = _search(case)
     assert found.finding == "not evaluated" and found.speed is None
-    assert "cannot be linearised" in found.reason and "Kalker" in found.reason
+    assert "cannot be linearised" in found.reason and "a/b = 10.25" in found.reason
     assert "was not searched" in hunting.hunting_note(found, case.speed_max)
+
+
+def test_only_the_centred_contact_is_linearised(write_toml):
+    """A 0.3 cone on 60E1 inclined 1:20: the centred contact is an ordinary ellipse, but 6.9-10 mm
+    out, on the flange, the contact is conformal or its ellipse outside Kalker's table. The linear
+    model reads the centred contact alone (vehicle_stability.table_contact), so the search finds a
+    boundary; until the Kalker constants were computed at the centre only, every shift of the table
+    was, and this pair was wrongly "not evaluated"."""
+    case = load(write_toml(CASE.replace('conicity = "1:20"', 'conicity = 0.3\nrail_inclination = "1:20"')))
+    found = _search(case)
+    assert found.finding == "boundary" and found.reason == ""
+    assert 0.3 < found.conicity < 0.4

@@ -24,7 +24,7 @@ EQUIVALENT_CONICITY_AMPLITUDE = 3.0e-3
 #: half as fast again (EN 14363 tests stability up to 1.1 x the admissible speed [verify]).
 SEARCH_RANGE = (0.25, 1.5)
 #: Speeds sampled before Brent's method refines the boundary (each costs one eigenvalue problem of
-#: the whole train's lateral model: HSLM-A3, 221 DOFs, about 0.5 s).
+#: the whole train's lateral model: HSLM-A3, 221 DOFs, about 0.3 s).
 SEARCH_SAMPLES = 16
 #: A critical speed below this multiple of the highest analysed speed is named in the notes [-]
 #: (EN 14363's 1.1 x v_adm test margin [verify]).

@@ -38,13 +38,14 @@ def tread_constants(table: ContactTable, side: str, N_ref: float, E: float = YOU
     N_ref [N] reference normal force; E [Pa], nu [-] of both steels (G = E / (2 (1 + nu))).
     Raises ValueError where the contact is conformal (non-convex relative curvature).
     """
-    rows = []
-    G = E / (2.0 * (1.0 + nu))
-    for k in range(table.y.size):
-        r, gamma = getattr(table, f"r_{side}")[k], getattr(table, f"gamma_{side}")[k]
-        A, B = relative_curvatures(r, gamma, getattr(table, f"kappa_wheel_{side}")[k], getattr(table, f"kappa_rail_{side}")[k])
-        contact = hertz_contact(A, B, N_ref, E, nu)
-        f = creep_coefficients(contact.a, contact.b, nu, G)
-        rows.append((contact.C_H, contact.a, contact.b, f.f11, f.f22, f.f23, f.f33))
-    columns = np.array(rows).T
+    columns = np.array([tread_constants_at(table, side, k, N_ref, E, nu) for k in range(table.y.size)]).T
     return ContactConstants(table.y.copy(), float(N_ref), *columns)
+
+
+def tread_constants_at(table: ContactTable, side: str, k: int, N_ref: float, E: float = YOUNG_MODULUS, nu: float = POISSON_RATIO) -> tuple[float, ...]:
+    """tread_constants at the table's shift k alone: (C_H, a, b, f11, f22, f23, f33) [SI]."""
+    r, gamma = getattr(table, f"r_{side}")[k], getattr(table, f"gamma_{side}")[k]
+    A, B = relative_curvatures(r, gamma, getattr(table, f"kappa_wheel_{side}")[k], getattr(table, f"kappa_rail_{side}")[k])
+    contact = hertz_contact(A, B, N_ref, E, nu)
+    f = creep_coefficients(contact.a, contact.b, nu, E / (2.0 * (1.0 + nu)))
+    return (contact.C_H, contact.a, contact.b, f.f11, f.f22, f.f23, f.f33)

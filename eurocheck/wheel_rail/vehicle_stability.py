@@ -26,7 +26,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 from scipy.signal import find_peaks
 
-from eurocheck.wheel_rail.constants import tread_constants
+from eurocheck.wheel_rail.constants import tread_constants_at
 from eurocheck.wheel_rail.creep import creep_coefficients
 from eurocheck.wheel_rail.geometry import ContactTable
 from eurocheck.wheel_rail.hertz import POISSON_RATIO, YOUNG_MODULUS, hertz_contact, relative_curvatures
@@ -76,7 +76,7 @@ def table_contact(table: ContactTable, W: float, amplitude: float | None = None,
 
     lam = d(delta_r)/dy / 2 at 0 (or ContactTable.equivalent_conicity); eps = b0 d(gamma_L - gamma_R)/dy / 2
     at 0 (Wickens' contact angle parameter, wheelset.py); Kalker's coefficients of the centred tread
-    (constants.tread_constants) at the static wheel load W/2 [N]. The table must contain y = 0.
+    (constants.tread_constants_at) at the static wheel load W/2 [N]. The table must contain y = 0.
     """
     k = int(np.argmin(np.abs(table.y)))
     if abs(table.y[k]) > 1e-12 or k in (0, table.y.size - 1):
@@ -85,9 +85,9 @@ def table_contact(table: ContactTable, W: float, amplitude: float | None = None,
     slope = lambda values: float((values[k + 1] - values[k - 1]) / dy)  # noqa: E731
     lam = abs(slope(table.delta_r)) / 2.0 if amplitude is None else table.equivalent_conicity(amplitude)
     eps = table.b0 * abs(slope(table.gamma_L - table.gamma_R)) / 2.0
-    c = tread_constants(table, "L", 0.5 * W, E, nu)
-    f23, f33 = (float(c.f23[k]), float(c.f33[k])) if spin else (0.0, 0.0)
-    return WheelsetContact(lam, table.r0, table.b0, float(c.f11[k]), float(c.f22[k]), f23, f33, eps, W)
+    _, _, _, f11, f22, f23, f33 = tread_constants_at(table, "L", k, 0.5 * W, E, nu)
+    f23, f33 = (float(f23), float(f33)) if spin else (0.0, 0.0)
+    return WheelsetContact(lam, table.r0, table.b0, float(f11), float(f22), f23, f33, eps, W)
 
 
 @dataclass(frozen=True, eq=False)
