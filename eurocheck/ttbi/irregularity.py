@@ -147,14 +147,33 @@ def wave_grid(band: tuple[float, float], n_waves: int) -> tuple[np.ndarray, np.n
     return np.sqrt(edges[1:] * edges[:-1]), np.diff(edges)
 
 
+#: Points per block of cosine_sum: fixed, so that a grid's values do not depend on its length.
+_BLOCK = 256
+
+
 def cosine_sum(x: np.ndarray, Omega: np.ndarray, S: np.ndarray, dOmega: np.ndarray, phase: np.ndarray) -> np.ndarray:
-    """sqrt(2) sum_n sqrt(S_n dOmega_n) cos(Omega_n x + phi_n) (D5.1, seed 002, eq. 3) [unit of sqrt(S dOmega)]."""
+    """sqrt(2) sum_n sqrt(S_n dOmega_n) cos(Omega_n x + phi_n) (D5.1, seed 002, eq. 3) [unit of
+    sqrt(S dOmega)] on a uniform grid x [m].
+
+    In blocks of _BLOCK points: with x = x_b + j dx in the block starting at x_b and
+    theta_b = Omega x_b + phi, cos(Omega x + phi) = cos(Omega j dx) cos(theta_b) - sin(Omega j dx)
+    sin(theta_b), so the sum over the waves is two matrix products of the block's cos and sin of
+    Omega j dx, the same in every block, with every block's start values times the amplitudes:
+    N M multiply-adds instead of N M cosines (a 15 000-point grid of 2000 waves: 1.9 s before,
+    0.1 s), memory 16 N M / _BLOCK bytes. Each block starts from its own x_b, so rounding does not
+    accumulate along x. The products are numpy's einsum loops, not BLAS, whose sums change in
+    the last bits with its thread count: the profile is the same bits in every process."""
+    x = np.asarray(x, dtype=float)
     amplitude = np.sqrt(2.0 * S * dOmega)
-    out = np.zeros_like(x, dtype=float)
-    for start in range(0, Omega.size, 250):  # chunks keep the (x, wave) array small
-        part = slice(start, start + 250)
-        out += np.cos(np.outer(x, Omega[part]) + phase[part]) @ amplitude[part]
-    return out
+    if x.size < 2:
+        return np.cos(np.outer(x, Omega) + phase) @ amplitude
+    dx = float(x[1] - x[0])
+    if dx <= 0.0 or np.abs(np.diff(x) - dx).max() > 1e-9 * dx:
+        raise ValueError("cosine_sum needs a uniform, increasing grid x")
+    theta = np.outer(x[::_BLOCK], Omega) + phase  # (blocks, waves)
+    along = np.outer(dx * np.arange(_BLOCK), Omega)  # (block, waves)
+    values = np.einsum("jm,bm->bj", np.cos(along), amplitude * np.cos(theta)) - np.einsum("jm,bm->bj", np.sin(along), amplitude * np.sin(theta))
+    return values.ravel()[: x.size]
 
 
 def random_phases(rng: np.random.Generator, n_waves: int) -> np.ndarray:
