@@ -147,8 +147,10 @@ def wave_grid(band: tuple[float, float], n_waves: int) -> tuple[np.ndarray, np.n
     return np.sqrt(edges[1:] * edges[:-1]), np.diff(edges)
 
 
-#: Points per block of cosine_sum: fixed, so that a grid's values do not depend on its length.
+#: Points per block of cosine_sum: fixed, so that a grid's values do not depend on its length; and
+#: blocks evaluated together.
 _BLOCK = 256
+_GROUP = 64
 
 
 def cosine_sum(x: np.ndarray, Omega: np.ndarray, S: np.ndarray, dOmega: np.ndarray, phase: np.ndarray) -> np.ndarray:
@@ -160,20 +162,28 @@ def cosine_sum(x: np.ndarray, Omega: np.ndarray, S: np.ndarray, dOmega: np.ndarr
     sin(theta_b), so the sum over the waves is two matrix products of the block's cos and sin of
     Omega j dx, the same in every block, with every block's start values times the amplitudes:
     N M multiply-adds instead of N M cosines (a 15 000-point grid of 2000 waves: 1.9 s before,
-    0.1 s), memory 16 N M / _BLOCK bytes. Each block starts from its own x_b, so rounding does not
-    accumulate along x. The products are numpy's einsum loops, not BLAS, whose sums change in
-    the last bits with its thread count: the profile is the same bits in every process."""
+    0.15 s). Each block starts from its own x_b, so rounding does not accumulate along x. The
+    products are numpy's einsum loops, not BLAS, whose sums change in the last bits with its thread
+    count: the profile is the same bits in every process; _GROUP blocks at a time, which changes
+    no bit (each block's sums are its own) and holds the working memory besides the result to
+    about 8 M (3 _BLOCK + 3 _GROUP) bytes (15 MB for 2000 waves) whatever the grid's length."""
     x = np.asarray(x, dtype=float)
     amplitude = np.sqrt(2.0 * S * dOmega)
     if x.size < 2:
         return np.cos(np.outer(x, Omega) + phase) @ amplitude
     dx = float(x[1] - x[0])
-    if dx <= 0.0 or np.abs(np.diff(x) - dx).max() > 1e-9 * dx:
-        raise ValueError("cosine_sum needs a uniform, increasing grid x")
-    theta = np.outer(x[::_BLOCK], Omega) + phase  # (blocks, waves)
+    tolerance = 1e-9 * dx + 4.0 * np.spacing(np.abs(x).max())  # the floats' own spacing far from 0
+    if not (dx > 0.0 and np.abs(np.diff(x) - dx).max() <= tolerance):  # (written so that a NaN fails it)
+        raise ValueError("cosine_sum needs a uniform, increasing grid x of finite values")
     along = np.outer(dx * np.arange(_BLOCK), Omega)  # (block, waves)
-    values = np.einsum("jm,bm->bj", np.cos(along), amplitude * np.cos(theta)) - np.einsum("jm,bm->bj", np.sin(along), amplitude * np.sin(theta))
-    return values.ravel()[: x.size]
+    cos_along, sin_along = np.cos(along), np.sin(along)
+    starts = x[::_BLOCK]
+    out = np.empty(starts.size * _BLOCK)
+    for first in range(0, starts.size, _GROUP):
+        theta = np.outer(starts[first : first + _GROUP], Omega) + phase  # (blocks, waves)
+        values = np.einsum("jm,bm->bj", cos_along, amplitude * np.cos(theta)) - np.einsum("jm,bm->bj", sin_along, amplitude * np.sin(theta))
+        out[first * _BLOCK : (first + theta.shape[0]) * _BLOCK] = values.ravel()
+    return out[: x.size]
 
 
 def random_phases(rng: np.random.Generator, n_waves: int) -> np.ndarray:
