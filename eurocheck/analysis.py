@@ -239,7 +239,7 @@ def _ttbi_3d_setups(modal, case: Case, points: np.ndarray):
 
     s = case.ttbi
     setups = tuple(setup_3d(vehicle, modal, case.wheel_rail, None, points, s.approach, curve_of(s), track_model(s.track)) for vehicle in case.vehicles)
-    runs = [sweep_profiles_3d(modal, v, s.irregularity, s.realisations, s.seed, s.approach) for v in case.vehicles]
+    runs = [sweep_profiles_3d(modal, v, s.irregularity, s.realisations, s.seed, s.approach, case.measured_rails) for v in case.vehicles]
     return setups, runs
 
 

@@ -182,3 +182,87 @@ def test_profile_file_per_rail_runs_the_ttbi_on_the_mean_of_the_rails(write_toml
     (tmp_path / "profile.csv").write_text("x [m],z_left [mm]\n0,0\n10,1\n")
     with pytest.raises(InputError, match="'z_left \\[m\\]' and 'z_right \\[m\\]'"):
         load(write_toml(text))
+
+
+def _one_car_3d(irregularity: str) -> str:
+    """bridge.toml text: MINIMAL's 20 m span crossed at 160 km/h in 3D by one car of
+    tests/test_vehicles_3d.py, 20 m approaches, with the given [ttbi] irregularity lines."""
+    from conftest import MINIMAL
+    from test_vehicles_3d import CAR_3D_TOML, CAR_TOML
+
+    text = MINIMAL.replace('method = "moving_load"', 'method = "ttbi"').replace('speed_min = "200 km/h"\nspeed_max = "300 km/h"', 'speed_min = "160 km/h"\nspeed_max = "160 km/h"')
+    return text.replace('use = ["HSLM-A1"]', "use = []") + f'[ttbi]\nmodel = "3d"\napproach = "20 m"\n{irregularity}' + CAR_TOML + CAR_3D_TOML
+
+
+def test_a_measured_rail_file_runs_the_3d_crossing_of_the_realisation_it_holds(write_toml, tmp_path):
+    """ttbi.profile_file with model = "3d": a per-rail CSV (mm) holding seed 4 of the D5.1
+    alert-limit class on the crossing's own grid gives the 3D crossing of that generated
+    realisation, every maximum equal to 1e-9 (the file is resampled onto the same 0.05 m grid, placed
+    on the route and faded in as a generated one); the run records the file with its measured
+    sigmas, and the model's note lists them as measured, without a target; no note speaks of
+    realisations or seeds."""
+    from types import SimpleNamespace
+
+    from eurocheck import analysis
+    from eurocheck.config.loader import load
+    from eurocheck.ttbi.model3d import irregularity_grid
+    from eurocheck.ttbi.outputs import _model_3d_note
+
+    generated_case = load(write_toml(_one_car_3d('irregularity = "d51-alert-limit"\nrealisations = 1\nseed = 4\n'), "generated.toml"))
+    generated = analysis.run(generated_case, workers=1)
+    x = irregularity_grid(SimpleNamespace(deck_length=20.0), generated_case.vehicles[0], 20.0)  # the grid reads the deck's length alone
+    held = rails.rail_profiles(irr.PROFILE_CLASSES["d51-alert-limit"], x, 4)
+    columns = (held.z_left, held.z_right, held.y_left, held.y_right)
+    rows = "\n".join(",".join(repr(float(v)) for v in (xi, *(1e3 * c[i] for c in columns))) for i, xi in enumerate(x))
+    (tmp_path / "rails.csv").write_text("x [m],z_left [mm],z_right [mm],y_left [mm],y_right [mm]\n" + rows + "\n")
+    measured_case = load(write_toml(_one_car_3d('irregularity = "file"\nprofile_file = "rails.csv"\n'), "measured.toml"))
+    measured = analysis.run(measured_case, workers=1)
+    a, b = generated.trains[0].ttbi, measured.trains[0].ttbi
+    for name in ("wheel_unloading", "carbody_acceleration", "min_wheel_force"):
+        assert getattr(b, name) == pytest.approx(getattr(a, name), rel=1e-9, abs=0), name
+    assert set(b.running_safety.values) == set(a.running_safety.values) and "nadal" in a.running_safety.values
+    for name, values in a.running_safety.values.items():  # (the instability rms is NaN: one car is shorter than its window)
+        np.testing.assert_allclose(b.running_safety.values[name], values, rtol=1e-9, atol=0, err_msg=name)
+    assert np.isfinite(a.running_safety.values["nadal"]).all() and np.isfinite(a.running_safety.values["guiding_force_sum"]).all()
+    assert measured.trains[0].sweep.acceleration_max == pytest.approx(generated.trains[0].sweep.acceleration_max, rel=1e-9, abs=0)
+    assert (tmp_path / "rails.csv").resolve() in measured_case.input_files
+    record = next(s for s in measured_case.settings if s.key == "ttbi.profile_file")
+    assert "measured profiles per rail, vertical and lateral" in record.note and "level" in record.note
+    ttbi_note = next(n for n in measured.notes if n.startswith("TTBI: track model"))
+    assert "irregularity 'file'" in ttbi_note and "realisation" not in ttbi_note  # (it said "3 realisation(s) from seed 1")
+    note = _model_3d_note(measured_case, measured.trains)
+    level = next(s for s in held.sigmas if s.component == "level")
+    assert f"measured level {1e3 * level.measured:.2f} mm" in note and "target" not in note.split("per-rail irregularities")[1]
+
+
+def test_a_measured_rail_file_with_one_lateral_rail_is_refused_in_3d(write_toml, tmp_path):
+    """A per-rail CSV with y_left but no y_right: exit 2 through the command line, naming the file
+    and ttbi.profile_file (one rail's alignment gives neither alignment nor gauge)."""
+    import subprocess
+    import sys
+
+    (tmp_path / "rails.csv").write_text("x [m],z_left [mm],z_right [mm],y_left [mm]\n0,0,2,0\n10,1,3,1\n")
+    path = write_toml(_one_car_3d('irregularity = "file"\nprofile_file = "rails.csv"\n'))
+    run = subprocess.run([sys.executable, "-m", "eurocheck", str(path), "--no-pdf"], capture_output=True, text=True)
+    message = " ".join(run.stderr.split())
+    assert run.returncode == 2 and "Traceback" not in run.stderr
+    assert "rails.csv" in message and "ttbi.profile_file" in message and "y_left and y_right together" in message
+
+
+def test_the_blocked_cosine_sum_is_the_direct_sum():
+    """irregularity.cosine_sum (blocks of 256 points, 64 blocks at a time) against the direct sum of
+    cosines, term by term (D5.1, seed 002, eq. 3), on 20 001 points (two groups and a partial last
+    block) of 500 waves: within 1e-13 of the largest value; a prefix of the grid gives the same bits;
+    a non-uniform, descending or NaN grid is refused."""
+    cls = irr.PROFILE_CLASSES["d51-alert-limit"]
+    Omega, dOmega = irr.wave_grid(cls.band, 500)
+    S, phase = irr.psd(cls, Omega), irr.random_phases(np.random.default_rng(5), 500)
+    x = np.arange(-100.0, 900.05, 0.05)
+    assert x.size == 20001
+    blocked = irr.cosine_sum(x, Omega, S, dOmega, phase)
+    direct = np.array([np.sum(np.sqrt(2.0 * S * dOmega) * np.cos(Omega * xi + phase)) for xi in x])
+    assert np.abs(blocked - direct).max() < 1e-13 * np.abs(direct).max()
+    assert np.array_equal(irr.cosine_sum(x[:300], Omega, S, dOmega, phase), blocked[:300])
+    for bad in (np.array([0.0, 0.1, 0.25]), x[::-1], np.array([0.0, 0.1, np.nan])):
+        with pytest.raises(ValueError, match="uniform, increasing grid"):
+            irr.cosine_sum(bad, Omega, S, dOmega, phase)

@@ -148,13 +148,3 @@ def test_csv_profiles_load_with_their_resolved_paths(write_toml):
     assert (path.parent / "wheel.csv").resolve() in case.input_files
     profile = wheel_profile(case.wheel_rail, 0.46)
     assert float(profile(0.0)) == pytest.approx(0.460, abs=1e-12) and float(profile(0.04)) == pytest.approx(0.459, abs=1e-12)
-
-
-def test_a_measured_profile_file_is_refused_in_3d_through_the_command_line(write_toml, tmp_path):
-    """irregularity = "file" with model = "3d": exit 2 naming ttbi.irregularity (the 3D model reads
-    no measured profile yet; an earlier version crashed inside the crossing), even with a valid file."""
-    (tmp_path / "profile.csv").write_text("x [m],z_left [mm],z_right [mm]\n0,0,2\n10,1,3\n")
-    path = write_toml(TTBI_3D + 'irregularity = "file"\nprofile_file = "profile.csv"\n')
-    assert path.parent == tmp_path
-    message = _cli(path)
-    assert "ttbi.irregularity" in message and "a generated class or 'none' with model = '3d'" in message and "'file'" in message

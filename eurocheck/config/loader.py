@@ -110,6 +110,7 @@ class Case:
     vehicles: tuple = ()  # VehicleTrain per train, for method = "ttbi"
     measured_profile: tuple | None = None  # (x [m], r [m]) from ttbi.profile_file
     wheel_rail: object | None = None  # eurocheck.ttbi.model3d.WheelRailSpec, for ttbi.model = "3d" (SI)
+    measured_rails: object | None = None  # eurocheck.ttbi.rail_irregularity.RailProfiles from ttbi.profile_file, for ttbi.model = "3d"
     pn: schema.PolishDesign | None = None
     #: track centrelines from the shear centre [m]; mass centre of the deck from the shear centre,
     #: lateral and vertical [m] (torsion and lateral bending of beam bridges)
@@ -513,6 +514,7 @@ def _assemble_case(ctx, digest, model, spans, deck, modal, damping, analysis, tr
         vehicles=ttbi.vehicles,
         measured_profile=ttbi.measured_profile,
         wheel_rail=ttbi.wheel_rail,
+        measured_rails=ttbi.measured_rails,
         pn=model.pn,
         rules=model.rules,
         settings=settings,

@@ -66,6 +66,7 @@ class Ttbi:
     vehicles: tuple
     measured_profile: tuple | None
     wheel_rail: object | None = None  # eurocheck.ttbi.model3d.WheelRailSpec for model = "3d"
+    measured_rails: object | None = None  # eurocheck.ttbi.rail_irregularity.RailProfiles from ttbi.profile_file, for model = "3d"
 
 
 def resolve_ttbi(ctx: InputContext, model: schema.BridgeInput, train_set: TrainSet) -> Ttbi:
@@ -78,7 +79,7 @@ def resolve_ttbi(ctx: InputContext, model: schema.BridgeInput, train_set: TrainS
     ttbi = ttbi if ttbi is not None else schema.TTBI()
     ctx.record("ttbi.model", ttbi.model, "model" not in ctx.raw.get("ttbi", {}), _MODEL_NOTES[ttbi.model])
     ttbi = _resolve_track(ctx, ttbi, model.track.type)
-    measured_profile = _resolve_irregularity(ctx, ttbi)
+    measured_profile, measured_rails = _resolve_irregularity(ctx, ttbi)
     named = _named_vehicles(ctx, model.trains, train_set)
     sprung = _sprung_mass_vehicles(ctx, ttbi, train_set)
     cars = _car_vehicles(ctx, ttbi, train_set)
@@ -93,7 +94,7 @@ def resolve_ttbi(ctx: InputContext, model: schema.BridgeInput, train_set: TrainS
     given_bridge = "bridge" in ctx.raw.get("ttbi", {})
     ctx.record("ttbi.bridge", ttbi.bridge, not given_bridge, "the bridge's modes respond to the train" if ttbi.bridge == "flexible" else
                "the bridge held rigid (every mode shape zero): the baseline of the bridge's influence; its deck responses are not computed")
-    return Ttbi(ttbi, tuple(named + sprung + cars), measured_profile, wheel_rail)
+    return Ttbi(ttbi, tuple(named + sprung + cars), measured_profile, wheel_rail, measured_rails)
 
 
 def _resolve_critical_speed(ctx: InputContext, ttbi: schema.TTBI) -> None:
@@ -166,11 +167,9 @@ def _record_curve_side(ctx: InputContext, ttbi: schema.TTBI, cant_note: str, can
 
 
 def _check_3d(ctx: InputContext, ttbi: schema.TTBI, named: list, sprung: list, use: list) -> None:
-    """What model = '3d' cannot run yet: rigid contact, vertical-plane vehicles."""
+    """What model = '3d' cannot run: rigid contact, vertical-plane vehicles."""
     if ttbi.contact == "rigid":
         ctx.problem("ttbi.contact", "'hertz' with model = '3d' (Hertz normal and creep forces at each wheel; rigid contact is the vertical model's validation case)", "'rigid'")
-    if ttbi.irregularity == "file":
-        ctx.problem("ttbi.irregularity", "a generated class or 'none' with model = '3d' (a measured profile file is not read per rail by the 3D model yet)", "'file'")
     for vehicle, train_name in zip(named, dict.fromkeys(use)):
         if vehicle is not None and not _is_3d(vehicle):
             ctx.problem(f"trains.use[{use.index(train_name)}]", f"a train with 3D vehicle data for model = '3d' ({_VEHICLES_3D}, or [[ttbi.cars]] with the 3D keys)", f"{train_name!r}, a vertical-plane vehicle (bounce and pitch only)")
@@ -209,14 +208,18 @@ def _resolve_track(ctx: InputContext, ttbi: schema.TTBI, track_type_of_track: st
     return ttbi
 
 
-def _resolve_irregularity(ctx: InputContext, ttbi: schema.TTBI) -> tuple | None:
-    """ttbi.irregularity with its profile file, realisations and seed, and ttbi.approach."""
+def _resolve_irregularity(ctx: InputContext, ttbi: schema.TTBI) -> tuple:
+    """ttbi.irregularity with its profile file, realisations and seed, and ttbi.approach: the
+    measured profile (x, r) of the vertical-plane model and the measured RailProfiles of the 3D
+    model (None where not given or not read)."""
     given_ttbi = ctx.raw.get("ttbi", {})
-    measured_profile = None
+    measured_profile = measured_rails = None
     if ttbi.irregularity not in ("none", "file") and ttbi.irregularity not in PROFILE_CLASSES:
         ctx.problem("ttbi.irregularity", f"'none', 'file' (ttbi.profile_file) or a profile class ({', '.join(PROFILE_CLASSES)})", repr(ttbi.irregularity))
     if (ttbi.irregularity == "file") != (ttbi.profile_file is not None):
         ctx.problem("ttbi.profile_file", "a profile file exactly when irregularity = 'file'", f"irregularity = {ttbi.irregularity!r}, profile_file = {ttbi.profile_file!r}")
+    elif ttbi.profile_file is not None and ttbi.model == "3d":
+        measured_rails = _read_rail_profiles(ctx, ttbi.profile_file)
     elif ttbi.profile_file is not None:
         measured_profile = _read_profile(ctx, ttbi.profile_file)
     ctx.record("ttbi.irregularity", ttbi.irregularity, "irregularity" not in given_ttbi, PROFILE_CLASSES[ttbi.irregularity].source if ttbi.irregularity in PROFILE_CLASSES else ("level track" if ttbi.irregularity == "none" else "measured"))
@@ -224,7 +227,7 @@ def _resolve_irregularity(ctx: InputContext, ttbi: schema.TTBI) -> tuple | None:
         ctx.record("ttbi.realisations", str(ttbi.realisations), "realisations" not in given_ttbi, "random profiles per train and speed; the maxima are over all of them")
         ctx.record("ttbi.seed", str(ttbi.seed), "seed" not in given_ttbi, "realisation k uses seed + k")
     ctx.record("ttbi.approach", format_quantity(ttbi.approach, "m", 4), "approach" not in given_ttbi, "track before the deck and after it, on which every vehicle starts and ends")
-    return measured_profile
+    return measured_profile, measured_rails
 
 
 def _read_profile(ctx: InputContext, profile_file: str) -> tuple | None:
@@ -244,6 +247,29 @@ def _read_profile(ctx: InputContext, profile_file: str) -> tuple | None:
     except InputError as exc:
         ctx.problems.extend(exc.problems)
         return None
+
+
+def _read_rail_profiles(ctx: InputContext, profile_file: str):
+    """ttbi.profile_file per rail for the 3D model (rail_irregularity.read_rail_profiles: x,
+    z_left, z_right and optionally y_left, y_right), recorded with its length and sigmas; None
+    with the file's problems."""
+    from eurocheck.ttbi.rail_irregularity import read_rail_profiles
+
+    path = ctx.path.parent / profile_file
+    ctx.input_files.append(path.resolve())
+    try:
+        rails = read_rail_profiles(path).realisations[0]
+    except InputError as exc:
+        ctx.problems.extend(exc.problems)
+        return None
+    lateral = "alignment" in {s.component for s in rails.sigmas}
+    sigmas = ", ".join(f"{s.component} {1e3 * s.measured:.2f} mm" for s in rails.sigmas if np.isfinite(s.measured))
+    ctx.record(
+        "ttbi.profile_file", profile_file, False,
+        f"measured profiles per rail, vertical{' and lateral' if lateral else ' only (no alignment or gauge: y_left, y_right absent)'}, "
+        f"{rails.x[0]:g} m to {rails.x[-1]:g} m (zero outside){'; sigma in 3-25 m: ' + sigmas if sigmas else ''}",
+    )  # fmt: skip
+    return rails
 
 
 def _named_vehicles(ctx: InputContext, tr, train_set: TrainSet) -> list:

@@ -247,18 +247,30 @@ def _sigmas(profiles: RailProfiles | None) -> tuple:
     return () if profiles is None else tuple(profiles.sigmas)
 
 
-def sweep_profiles_3d(bridge: ModalBridge, train: VehicleTrain, irregularity: str, realisations: int, seed: int, approach: float):
+def sweep_profiles_3d(bridge: ModalBridge, train: VehicleTrain, irregularity: str, realisations: int, seed: int, approach: float, measured: RailProfiles | None = None):
     """The per-rail realisations of a train's 3D crossings (seeds seed, seed + 1, ... as the vertical
     sweep numbers them), their measured level sigmas in the D1 band and the level target:
-    ([None], [], None) for smooth track. A measured profile file is not read per rail yet."""
+    ([None], [], None) for smooth track; for 'file' the `measured` profiles on the crossing's grid
+    (zero outside their range), their level sigma as measured over the file and no target."""
     from eurocheck.ttbi.irregularity import PROFILE_CLASSES, level_sigma_target
     from eurocheck.ttbi.rail_irregularity import rail_profile_set
 
     if irregularity == "none":
         return [None], [], None
+    if irregularity == "file":
+        if measured is None:
+            raise Model3DError("irregularity 'file' needs the measured per-rail profiles (ttbi.profile_file)")
+        return [_on_grid(measured, irregularity_grid(bridge, train, approach))], [next(s.measured for s in measured.sigmas if s.component == "level")], None
     if irregularity not in PROFILE_CLASSES:
-        raise Model3DError(f"irregularity '{irregularity}' with the 3D model: only the generated classes and 'none' are available")
+        raise Model3DError(f"irregularity '{irregularity}' with the 3D model: a generated class, 'file' or 'none'")
     cls = PROFILE_CLASSES[irregularity]
     runs = list(rail_profile_set(cls, irregularity_grid(bridge, train, approach), seed, realisations).realisations)
     sigmas = [next(s.measured for s in r.sigmas if s.component == "level") for r in runs]
     return runs, sigmas, level_sigma_target(cls)
+
+
+def _on_grid(measured: RailProfiles, x: np.ndarray) -> RailProfiles:
+    """The measured rails interpolated onto the crossing's grid x [m], zero outside their range
+    (the sigmas stay those measured over the file)."""
+    rails = [np.interp(x, measured.x, r, left=0.0, right=0.0) for r in (measured.z_left, measured.z_right, measured.y_left, measured.y_right)]
+    return dataclasses.replace(measured, x=x, z_left=rails[0], z_right=rails[1], y_left=rails[2], y_right=rails[3])

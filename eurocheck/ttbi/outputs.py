@@ -238,7 +238,7 @@ def ttbi_outputs(case, bridge, responses, notes, governing, points):
         f"TTBI: track model {track_label(settings.track)}"
         + (" (wheels on the deck line, rigid ground off the deck: the deck-end kinks are not smoothed by a track), " if model is None else f" ({model.source}), ")
         + f"{settings.contact} contact, irregularity '{settings.irregularity}'"
-        + (f", {settings.realisations} realisation(s) from seed {settings.seed}" if settings.irregularity != "none" else "")
+        + (f", {settings.realisations} realisation(s) from seed {settings.seed}" if settings.irregularity not in ("none", "file") else "")
     )
     if settings.model == "3d":
         notes.append(_model_3d_note(case, responses))
@@ -294,6 +294,11 @@ def _model_3d_note(case, responses) -> str:
         )
     rows = responses[0].ttbi.profile_components
     if rows:  # the trains share the seeds; their profiles differ in length only (the first train's are listed)
-        parts = [f"seed {seed} {component} {1e3 * measured:.2f} mm" + (f" (target {1e3 * target:.2f})" if target is not None else "") for seed, component, measured, target in rows]
+        parts = [
+            f"{'measured' if seed is None else f'seed {seed}'} {component} "
+            + (f"{1e3 * measured:.2f} mm" if np.isfinite(measured) else "not measured (the file is under 75 m)")
+            + (f" (target {1e3 * target:.2f})" if target is not None else "")
+            for seed, component, measured, target in rows
+        ]
         text += "; per-rail irregularities, sigma in 3-25 m: " + ", ".join(parts)
     return text
