@@ -359,6 +359,7 @@ def build(result: AnalysisResult, checks: list[CheckResult], rule_sets: list[Rul
         "design_effect": _design_effect(result),
         "figures": _figures(result, checks),
         "notes": list(result.notes),
+        "limitations": [text for text in _limitations(case) if text],
         "n0": f"{result.n0:.3f} Hz",
     }
 
@@ -366,13 +367,7 @@ def build(result: AnalysisResult, checks: list[CheckResult], rule_sets: list[Rul
 def _solver_text(result: AnalysisResult) -> str:
     step = f"step {1e3 * result.trains[0].sweep.time_step:.3f} ms"
     if result.case.method == "ttbi":
-        return (
-            "Coupled train-track-bridge interaction in the vertical plane: the bridge by its modes, every vehicle as rigid carbodies "
-            "and bogies (bounce, pitch) and wheelsets (bounce) joined by linear primary and secondary suspensions, Hertzian one-sided "
-            "(or rigid) wheel-rail contact, integrated by Zhai's explicit two-step method (1996), the bridge's modes by their exact solution over each step. Wheel forces low-pass filtered at "
-            "20 Hz (4th-order Butterworth, zero phase) for the unloading 1 − Q/Q0; carbody accelerations above the bogies band-passed "
-            "0.4-4 Hz; both maxima taken while the wheel or the bogie is over the deck; deck maxima over the whole passage."
-        )
+        return _ttbi_solver_text(result.case)
     shapes = "a simple span's sines as Hermite cubics, " if result.bridge.beam is not None else ""
     return (
         f"Moving constant axle loads, modal superposition over piecewise-cubic mode shapes ({shapes}{result.bridge.modal.shapes.breakpoints.size - 1} "
@@ -383,6 +378,55 @@ def _solver_text(result: AnalysisResult) -> str:
         "change sign the crest is solved exactly (Newton's method on the exact derivative, split where an axle crosses a kink of a "
         "shape, such as a support); the free vibration after the last axle is followed until a bound on it falls below the maximum."
     )
+
+
+def _ttbi_solver_text(case) -> str:
+    """Section 3.3 for a coupled run: the vertical-plane model or the 3D one."""
+    integration = "integrated by Zhai's explicit two-step method (1996), the bridge's modes by their exact solution over each step. "
+    if case.ttbi.model == "3d":
+        return (
+            "Coupled train-track-bridge interaction in three dimensions: the bridge by its vertical, lateral and torsional modes at each of "
+            "the two rails; every vehicle as rigid carbodies and bogies (lateral, vertical, roll, pitch, yaw) and wheelsets (lateral, "
+            "vertical, roll, yaw) joined by primary and secondary suspensions in three directions; at each wheel the contact geometry "
+            "tabulated from the wheel and rail profiles against the wheelset's lateral shift (tread and flange), Hertz's one-sided normal "
+            f"force and Kalker's linear creep forces with Shen-Hedrick-Elkins saturation; {integration}"
+            "Per wheel, Q and Y low-pass filtered at 20 Hz (4th-order Butterworth, zero phase) before the unloading 1 − Q/Q0 and the "
+            "Nadal quotient Y/Q are formed; per wheelset the sum of guiding forces with its 2 m sliding mean; carbody accelerations "
+            "band-passed 0.4-4 Hz; maxima while the wheel, the wheelset or the bogie is over the deck; deck maxima over the whole passage."
+        )
+    return (
+        "Coupled train-track-bridge interaction in the vertical plane: the bridge by its modes, every vehicle as rigid carbodies "
+        "and bogies (bounce, pitch) and wheelsets (bounce) joined by linear primary and secondary suspensions, Hertzian one-sided "
+        f"(or rigid) wheel-rail contact, {integration}Wheel forces low-pass filtered at "
+        "20 Hz (4th-order Butterworth, zero phase) for the unloading 1 − Q/Q0; carbody accelerations above the bogies band-passed "
+        "0.4-4 Hz; both maxima taken while the wheel or the bogie is over the deck; deck maxima over the whole passage."
+    )
+
+
+#: Section 6: what the bridge model leaves out, by bridge type.
+_BRIDGE_LIMITATIONS = {
+    "simply_supported": "Uniform simply supported Euler-Bernoulli beam; no shear deformation, rotary inertia or track-structure interaction.",
+    "continuous": "Euler-Bernoulli beam of cubic finite elements; no shear deformation, rotary inertia or track-structure interaction.",
+    "modal": "The bridge is the imported modes as given: what the model that produced them leaves out, they leave out.",
+}
+
+
+def _limitations(case) -> list[str]:
+    """Section 6: what the analysis that ran leaves out (its method, its model, its bridge)."""
+    if case.method != "ttbi":
+        dynamics = ("Moving constant loads: no vehicle-bridge interaction other than the additional damping of EN 1991-2 6.4.6.3.1(4) "
+                    "where Table 6.6 damping is used; no track irregularities.")  # fmt: skip
+    elif case.ttbi.model == "3d":
+        dynamics = ("3D coupled analysis: rigid bodies and linear suspensions (no friction damping, bump stops or nonlinear dampers); "
+                    "single wheel-rail pair for every wheel; straight track or one constant curve with cant over the whole model.")  # fmt: skip
+    else:
+        dynamics = ("Vertical-plane coupled analysis: one averaged rail, vehicles in bounce and pitch; no lateral, roll or yaw dynamics, "
+                    "so the Nadal quotient, the guiding forces and the lateral responses are not computed.")  # fmt: skip
+    return [
+        dynamics,
+        _BRIDGE_LIMITATIONS[case.bridge_type] if case.bridge_type in _BRIDGE_LIMITATIONS else "",
+        "Deck twist, end rotations and comfort (EN 1990 A2.4.4.3) are checked only where the rule sets above list them.",
+    ]
 
 
 def _damping_text(result: AnalysisResult) -> str:
