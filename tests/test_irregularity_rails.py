@@ -105,6 +105,8 @@ def test_per_rail_profiles_follow_the_documented_signs():
     np.testing.assert_allclose(set_.z_left, w - c / 2, atol=1e-15)
     np.testing.assert_allclose(set_.z_right, w + c / 2, atol=1e-15)
     np.testing.assert_allclose(set_.y_right - set_.y_left, g, atol=1e-15)
+    np.testing.assert_allclose(set_.y_left, a - g / 2, atol=1e-15)
+    np.testing.assert_allclose(set_.y_right, a + g / 2, atol=1e-15)
     assert np.std(c) > 0.1 * np.std(w) and np.std(g) > 0.0  # the components are not empty
     z_l, z_r, y_l, y_r = rails.rails_from_components(np.array([1.0]), np.array([0.0]), np.array([0.2]), np.array([0.4]))
     assert (z_l[0], z_r[0], y_l[0], y_r[0]) == pytest.approx((0.9, 1.1, -0.2, 0.2))
