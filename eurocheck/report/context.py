@@ -385,8 +385,8 @@ def _ttbi_solver_text(case) -> str:
     integration = "integrated by Zhai's explicit two-step method (1996), the bridge's modes by their exact solution over each step. "
     if case.ttbi.model == "3d":
         return (
-            "Coupled train-track-bridge interaction in three dimensions: the bridge by its vertical, lateral and torsional modes at each of "
-            "the two rails; every vehicle as rigid carbodies and bogies (lateral, vertical, roll, pitch, yaw) and wheelsets (lateral, "
+            "Coupled train-track-bridge interaction in three dimensions: the bridge by its modes at each of the two rails (vertical, and "
+            "lateral and torsional where the bridge model has them); every vehicle as rigid carbodies and bogies (lateral, vertical, roll, pitch, yaw) and wheelsets (lateral, "
             "vertical, roll, yaw) joined by primary and secondary suspensions in three directions; at each wheel the contact geometry "
             "tabulated from the wheel and rail profiles against the wheelset's lateral shift (tread and flange), Hertz's one-sided normal "
             f"force and Kalker's linear creep forces with Shen-Hedrick-Elkins saturation; {integration}"
