@@ -76,6 +76,7 @@ def test_the_report_lists_every_running_safety_quantity_and_draws_its_figures(ju
     # section 3.3 and the limitations are the 3D model's (both said vertical plane and moving loads)
     assert "Coupled train-track-bridge interaction in three dimensions" in html and "in the vertical plane" not in html
     assert "3D coupled analysis: rigid bodies and linear suspensions" in html and "Moving constant loads" not in html
+    assert "the coupled crossing's output samples" in context["figures"]["deck_acceleration_z_history"].args[3]  # (it said "exact at the samples")
 
 
 def test_the_limitations_follow_the_analysis_and_the_bridge():

@@ -255,7 +255,8 @@ def _figures(result: AnalysisResult, checks: list[CheckResult]) -> dict[str, Fig
             continue
         column = int(np.argmax(np.abs(h.acceleration if key == "deck_acceleration_z" else h.displacement).max(axis=0)))
         values = (h.acceleration if key == "deck_acceleration_z" else h.displacement)[:, column] * scale
-        title = f"{h.train} at {kmh(h.speed)}, x = {h.points[column]:.2f} m (sampled, exact at the samples)"
+        how = "the coupled crossing's output samples" if result.case.method == "ttbi" else "sampled, exact at the samples"  # (the time integration is not exact)
+        title = f"{h.train} at {kmh(h.speed)}, x = {h.points[column]:.2f} m ({how})"
         figures[key + "_history"] = Figure("history_figure", (h.time, values, label, title, h.last_axle_exit, limit))
     return figures
 
