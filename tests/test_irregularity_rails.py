@@ -2,6 +2,8 @@
 generation to D5.1's target sigmas in the EN 13848 D1 band, the PSD of long realisations, the
 per-rail sign conventions, the seed, measured CSV profiles and the level the TTBI runs on."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 import scipy.signal
@@ -105,8 +107,8 @@ def test_per_rail_profiles_follow_the_documented_signs():
     np.testing.assert_allclose(set_.z_left, w - c / 2, atol=1e-15)
     np.testing.assert_allclose(set_.z_right, w + c / 2, atol=1e-15)
     np.testing.assert_allclose(set_.y_right - set_.y_left, g, atol=1e-15)
-    np.testing.assert_allclose(set_.y_left, a - g / 2, atol=1e-15)
-    np.testing.assert_allclose(set_.y_right, a + g / 2, atol=1e-15)
+    # the identities above hold by algebra; this does not: the level is level_profile's, to round-off of (z_L + z_R) / 2
+    np.testing.assert_allclose(w, irr.level_profile(CLASSES["d51-alert-limit"], X_TRACK, 2), rtol=0, atol=1e-17)
     assert np.std(c) > 0.1 * np.std(w) and np.std(g) > 0.0  # the components are not empty
     z_l, z_r, y_l, y_r = rails.rails_from_components(np.array([1.0]), np.array([0.0]), np.array([0.2]), np.array([0.4]))
     assert (z_l[0], z_r[0], y_l[0], y_r[0]) == pytest.approx((0.9, 1.1, -0.2, 0.2))
@@ -196,13 +198,14 @@ def _one_car_3d(irregularity: str) -> str:
     return text.replace('use = ["HSLM-A1"]', "use = []") + f'[ttbi]\nmodel = "3d"\napproach = "20 m"\n{irregularity}' + CAR_TOML + CAR_3D_TOML
 
 
-def test_a_measured_rail_file_runs_the_3d_crossing_of_the_realisation_it_holds(write_toml, tmp_path):
-    """ttbi.profile_file with model = "3d": a per-rail CSV (mm) holding seed 4 of the D5.1
-    alert-limit class on the crossing's own grid gives the 3D crossing of that generated
-    realisation, every maximum equal to 1e-9 (the file is resampled onto the same 0.05 m grid, placed
-    on the route and faded in as a generated one); the run records the file with its measured
-    sigmas, and the model's note lists them as measured, without a target; no note speaks of
-    realisations or seeds."""
+def test_a_measured_rail_file_runs_the_3d_crossing_of_the_profiles_it_holds(write_toml, tmp_path, monkeypatch):
+    """ttbi.profile_file with model = "3d": a per-rail CSV (mm) holding 0-40 m of seed 4 of the D5.1
+    alert-limit class (a realisation on the crossing's grid, from 20 m before the deck) is placed by
+    its x, zero outside its range and tapered to zero over a quarter of its length at each end
+    (smoothstep): the crossing equals, every maximum to 1e-9, that of the same class's run given
+    those rails (built here from the realisation). The run records the file; its 40 m are too short
+    for a sigma in 3-25 m (it was a NaN the loader refused), which the record says and the JSON and
+    the model note leave out; no note speaks of realisations or seeds."""
     from types import SimpleNamespace
 
     from eurocheck import analysis
@@ -211,12 +214,18 @@ def test_a_measured_rail_file_runs_the_3d_crossing_of_the_realisation_it_holds(w
     from eurocheck.ttbi.outputs import _model_3d_note
 
     generated_case = load(write_toml(_one_car_3d('irregularity = "d51-alert-limit"\nrealisations = 1\nseed = 4\n'), "generated.toml"))
-    generated = analysis.run(generated_case, workers=1)
     x = irregularity_grid(SimpleNamespace(deck_length=20.0), generated_case.vehicles[0], 20.0)  # the grid reads the deck's length alone
     held = rails.rail_profiles(irr.PROFILE_CLASSES["d51-alert-limit"], x, 4)
     columns = (held.z_left, held.z_right, held.y_left, held.y_right)
-    rows = "\n".join(",".join(repr(float(v)) for v in (xi, *(1e3 * c[i] for c in columns))) for i, xi in enumerate(x))
+    kept = (x > -0.025) & (x < 40.025)  # 0 to 40 m
+    rows = "\n".join(",".join(repr(float(v)) for v in (x[i], *(1e3 * c[i] for c in columns))) for i in np.flatnonzero(kept))
     (tmp_path / "rails.csv").write_text("x [m],z_left [mm],z_right [mm],y_left [mm],y_right [mm]\n" + rows + "\n")
+    ramp = np.clip(np.minimum(x, 40.0 - x) / 10.0, 0.0, 1.0)
+    taper = np.where(kept, 3 * ramp**2 - 2 * ramp**3, 0.0)
+    expected = dataclasses.replace(held, **{name: taper * c for name, c in zip(("z_left", "z_right", "y_left", "y_right"), columns)})
+    with monkeypatch.context() as patch:
+        patch.setattr(rails, "rail_profile_set", lambda *args: rails.RailProfileSet("expected", (expected,)))
+        generated = analysis.run(generated_case, workers=1)
     measured_case = load(write_toml(_one_car_3d('irregularity = "file"\nprofile_file = "rails.csv"\n'), "measured.toml"))
     measured = analysis.run(measured_case, workers=1)
     a, b = generated.trains[0].ttbi, measured.trains[0].ttbi
@@ -227,14 +236,23 @@ def test_a_measured_rail_file_runs_the_3d_crossing_of_the_realisation_it_holds(w
         np.testing.assert_allclose(b.running_safety.values[name], values, rtol=1e-9, atol=0, err_msg=name)
     assert np.isfinite(a.running_safety.values["nadal"]).all() and np.isfinite(a.running_safety.values["guiding_force_sum"]).all()
     assert measured.trains[0].sweep.acceleration_max == pytest.approx(generated.trains[0].sweep.acceleration_max, rel=1e-9, abs=0)
-    assert (tmp_path / "rails.csv").resolve() in measured_case.input_files
+    assert b.wheel_unloading.max() > 1.001 * rails_smooth_unloading(measured_case)  # the file's profile is felt
+    assert (tmp_path / "rails.csv").resolve() in measured_case.input_files and b.profile_sigma_d1 == ()
     record = next(s for s in measured_case.settings if s.key == "ttbi.profile_file")
-    assert "measured profiles per rail, vertical and lateral" in record.note and "level" in record.note
-    ttbi_note = next(n for n in measured.notes if n.startswith("TTBI: track model"))
-    assert "irregularity 'file'" in ttbi_note and "realisation" not in ttbi_note  # (it said "3 realisation(s) from seed 1")
-    note = _model_3d_note(measured_case, measured.trains)
-    level = next(s for s in held.sigmas if s.component == "level")
-    assert f"measured level {1e3 * level.measured:.2f} mm" in note and "target" not in note.split("per-rail irregularities")[1]
+    assert "measured profiles per rail, vertical and lateral" in record.note and "tapered to zero over 10 m" in record.note
+    assert "sigma in 3-25 m over the file: not measured (the file is under 75 m)" in record.note
+    assert not any("realisation" in n or "seed" in n for n in measured.notes if n.startswith("TTBI: track model"))
+    assert "per-rail irregularities" not in _model_3d_note(measured_case, measured.trains)  # no sigma to list
+
+
+def rails_smooth_unloading(case) -> float:
+    """The largest unloading of `case` on smooth rails [-]."""
+    import dataclasses as dc
+
+    from eurocheck import analysis
+
+    smooth = dc.replace(case, ttbi=case.ttbi.model_copy(update={"irregularity": "none", "profile_file": None}), measured_rails=None)
+    return float(analysis.run(smooth, workers=1).trains[0].ttbi.wheel_unloading.max())
 
 
 def test_a_measured_rail_file_with_one_lateral_rail_is_refused_in_3d(write_toml, tmp_path):

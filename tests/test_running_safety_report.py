@@ -75,7 +75,7 @@ def test_the_report_lists_every_running_safety_quantity_and_draws_its_figures(ju
     assert html.count('<img class="figure"') >= 6
     # section 3.3 and the limitations are the 3D model's (both said vertical plane and moving loads)
     assert "Coupled train-track-bridge interaction in three dimensions" in html and "in the vertical plane" not in html
-    assert "3D coupled analysis: rigid bodies and linear suspensions" in html and "Moving constant loads" not in html
+    assert "3D coupled analysis: rigid bodies without a longitudinal freedom, and linear suspensions" in html and "Moving constant loads" not in html
     assert "the coupled crossing's output samples" in context["figures"]["deck_acceleration_z_history"].args[3]  # (it said "exact at the samples")
 
 
@@ -90,12 +90,12 @@ def test_the_limitations_follow_the_analysis_and_the_bridge():
 
     assert limits("moving_load", None, "simply_supported")[:2] == [
         "Moving constant loads: no vehicle-bridge interaction other than the additional damping of EN 1991-2 6.4.6.3.1(4) where Table 6.6 damping is used; no track irregularities.",
-        "Uniform simply supported Euler-Bernoulli beam; no shear deformation, rotary inertia or track-structure interaction.",
+        "Uniform simply supported Euler-Bernoulli beam (torsion, where given, St Venant's without warping); no shear deformation, rotary inertia or track-structure interaction.",
     ]
     vertical = limits("ttbi", "vertical", "continuous")
     assert vertical[0].startswith("Vertical-plane coupled analysis") and "Nadal quotient, the guiding forces" in vertical[0]
     assert vertical[1].startswith("Euler-Bernoulli beam of cubic finite elements")
-    assert limits("ttbi", "3d", "modal")[1].startswith("The bridge is the imported modes as given")
+    assert limits("ttbi", "3d", "modal")[1].startswith("The bridge is the imported modes or reduced model as given")
 
 
 def test_the_vertical_model_has_no_running_safety_section(judged, write_toml):

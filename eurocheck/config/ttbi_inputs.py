@@ -7,6 +7,7 @@ every value (and every default) for the report.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -253,6 +254,7 @@ def _read_rail_profiles(ctx: InputContext, profile_file: str):
     """ttbi.profile_file per rail for the 3D model (rail_irregularity.read_rail_profiles: x,
     z_left, z_right and optionally y_left, y_right), recorded with its length and sigmas; None
     with the file's problems."""
+    from eurocheck.ttbi.model3d import measured_taper
     from eurocheck.ttbi.rail_irregularity import read_rail_profiles
 
     path = ctx.path.parent / profile_file
@@ -263,11 +265,13 @@ def _read_rail_profiles(ctx: InputContext, profile_file: str):
         ctx.problems.extend(exc.problems)
         return None
     lateral = "alignment" in {s.component for s in rails.sigmas}
-    sigmas = ", ".join(f"{s.component} {1e3 * s.measured:.2f} mm" for s in rails.sigmas if np.isfinite(s.measured))
+    rails = dataclasses.replace(rails, sigmas=tuple(s for s in rails.sigmas if np.isfinite(s.measured)))  # (NaN: under 75 m, none measured)
+    sigmas = ", ".join(f"{s.component} {1e3 * s.measured:.2f} mm" for s in rails.sigmas) or "not measured (the file is under 75 m)"
     ctx.record(
         "ttbi.profile_file", profile_file, False,
         f"measured profiles per rail, vertical{' and lateral' if lateral else ' only (no alignment or gauge: y_left, y_right absent)'}, "
-        f"{rails.x[0]:g} m to {rails.x[-1]:g} m (zero outside){'; sigma in 3-25 m: ' + sigmas if sigmas else ''}",
+        f"{rails.x[0]:g} m to {rails.x[-1]:g} m from the deck's start (zero outside, each end tapered to zero over {measured_taper(rails):.3g} m)"
+        f"; sigma in 3-25 m over the file: {sigmas}",
     )  # fmt: skip
     return rails
 

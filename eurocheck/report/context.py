@@ -397,8 +397,8 @@ def _ttbi_solver_text(case) -> str:
         )
     return (
         "Coupled train-track-bridge interaction in the vertical plane: the bridge by its modes, every vehicle as rigid carbodies "
-        "and bogies (bounce, pitch) and wheelsets (bounce) joined by linear primary and secondary suspensions, Hertzian one-sided "
-        f"(or rigid) wheel-rail contact, {integration}Wheel forces low-pass filtered at "
+        "and bogies (bounce, pitch) and wheelsets (bounce) joined by linear primary and secondary suspensions (a sprung-mass vehicle: "
+        f"one mass on one spring and damper), Hertzian one-sided (or rigid) wheel-rail contact, {integration}Wheel forces low-pass filtered at "
         "20 Hz (4th-order Butterworth, zero phase) for the unloading 1 − Q/Q0; carbody accelerations above the bogies band-passed "
         "0.4-4 Hz; both maxima taken while the wheel or the bogie is over the deck; deck maxima over the whole passage."
     )
@@ -406,9 +406,10 @@ def _ttbi_solver_text(case) -> str:
 
 #: Section 6: what the bridge model leaves out, by bridge type.
 _BRIDGE_LIMITATIONS = {
-    "simply_supported": "Uniform simply supported Euler-Bernoulli beam; no shear deformation, rotary inertia or track-structure interaction.",
+    "simply_supported": ("Uniform simply supported Euler-Bernoulli beam (torsion, where given, St Venant's without warping); no shear "
+                         "deformation, rotary inertia or track-structure interaction."),
     "continuous": "Euler-Bernoulli beam of cubic finite elements; no shear deformation, rotary inertia or track-structure interaction.",
-    "modal": "The bridge is the imported modes as given: what the model that produced them leaves out, they leave out.",
+    "modal": "The bridge is the imported modes or reduced model as given: what the model that produced them leaves out, they leave out.",
 }
 
 
@@ -418,8 +419,9 @@ def _limitations(case) -> list[str]:
         dynamics = ("Moving constant loads: no vehicle-bridge interaction other than the additional damping of EN 1991-2 6.4.6.3.1(4) "
                     "where Table 6.6 damping is used; no track irregularities.")  # fmt: skip
     elif case.ttbi.model == "3d":
-        dynamics = ("3D coupled analysis: rigid bodies and linear suspensions (no friction damping, bump stops or nonlinear dampers); "
-                    "single wheel-rail pair for every wheel; straight track or one constant curve with cant over the whole model.")  # fmt: skip
+        dynamics = ("3D coupled analysis: rigid bodies without a longitudinal freedom, and linear suspensions (no friction damping, bump "
+                    "stops or nonlinear dampers: a freight car's friction wedges enter as a linear equivalent damping); one wheel-rail pair "
+                    "for every wheel; straight track or one constant curve with cant over the whole model.")  # fmt: skip
     else:
         dynamics = ("Vertical-plane coupled analysis: one averaged rail, vehicles in bounce and pitch; no lateral, roll or yaw dynamics, "
                     "so the Nadal quotient, the guiding forces and the lateral responses are not computed.")  # fmt: skip

@@ -260,7 +260,8 @@ def sweep_profiles_3d(bridge: ModalBridge, train: VehicleTrain, irregularity: st
     if irregularity == "file":
         if measured is None:
             raise Model3DError("irregularity 'file' needs the measured per-rail profiles (ttbi.profile_file)")
-        return [_on_grid(measured, irregularity_grid(bridge, train, approach))], [next(s.measured for s in measured.sigmas if s.component == "level")], None
+        level = [s.measured for s in measured.sigmas if s.component == "level" and np.isfinite(s.measured)]  # (none: a file under 75 m)
+        return [_on_grid(measured, irregularity_grid(bridge, train, approach))], level, None
     if irregularity not in PROFILE_CLASSES:
         raise Model3DError(f"irregularity '{irregularity}' with the 3D model: a generated class, 'file' or 'none'")
     cls = PROFILE_CLASSES[irregularity]
@@ -269,8 +270,19 @@ def sweep_profiles_3d(bridge: ModalBridge, train: VehicleTrain, irregularity: st
     return runs, sigmas, level_sigma_target(cls)
 
 
+def measured_taper(measured: RailProfiles) -> float:
+    """Length [m] over which each end of a measured file is tapered to zero: FADE_IN, or a quarter
+    of a shorter file."""
+    return min(FADE_IN, 0.25 * float(measured.x[-1] - measured.x[0]))
+
+
 def _on_grid(measured: RailProfiles, x: np.ndarray) -> RailProfiles:
-    """The measured rails interpolated onto the crossing's grid x [m], zero outside their range
-    (the sigmas stay those measured over the file)."""
-    rails = [np.interp(x, measured.x, r, left=0.0, right=0.0) for r in (measured.z_left, measured.z_right, measured.y_left, measured.y_right)]
+    """The measured rails interpolated onto the crossing's grid x [m], placed by their x (0 at the
+    deck's start), zero outside their range and tapered to zero over measured_taper at each end of
+    the file (smoothstep), so that the rails do not step from zero to the file's first value under
+    the wheels; the sigmas stay those measured over the file."""
+    taper = measured_taper(measured)
+    ramp = np.clip(np.minimum(x - measured.x[0], measured.x[-1] - x) / taper, 0.0, 1.0)
+    fade = 3 * ramp**2 - 2 * ramp**3
+    rails = [fade * np.interp(x, measured.x, r, left=0.0, right=0.0) for r in (measured.z_left, measured.z_right, measured.y_left, measured.y_right)]
     return dataclasses.replace(measured, x=x, z_left=rails[0], z_right=rails[1], y_left=rails[2], y_right=rails[3])

@@ -295,8 +295,7 @@ def _model_3d_note(case, responses) -> str:
     rows = responses[0].ttbi.profile_components
     if rows:  # the trains share the seeds; their profiles differ in length only (the first train's are listed)
         parts = [
-            f"{'measured' if seed is None else f'seed {seed}'} {component} "
-            + (f"{1e3 * measured:.2f} mm" if np.isfinite(measured) else "not measured (the file is under 75 m)")
+            f"{'measured' if seed is None else f'seed {seed}'} {component} {1e3 * measured:.2f} mm"
             + (f" (target {1e3 * target:.2f})" if target is not None else "")
             for seed, component, measured, target in rows
         ]
