@@ -102,7 +102,7 @@ def test_per_rail_profiles_follow_the_documented_signs():
     the level is the mean of the rails, the cross-level the right rail's dip minus the left's
     (positive: the left rail higher), the gauge the right rail's lateral position minus the left's."""
     set_ = rails.rail_profiles(CLASSES["d51-alert-limit"], X_TRACK, seed=2)
-    w, a = set_.level, set_.alignment
+    w = set_.level
     c, g = set_.cross_level, set_.gauge
     np.testing.assert_allclose(set_.z_left, w - c / 2, atol=1e-15)
     np.testing.assert_allclose(set_.z_right, w + c / 2, atol=1e-15)
