@@ -11,6 +11,7 @@ from eurocheck.checks import selection
 from eurocheck.checks.evaluate import evaluate
 from eurocheck.config.loader import load
 from eurocheck.report import context as report_context
+from eurocheck.report import method_text
 from eurocheck.report import ttbi_context
 from eurocheck.report.render import render_html
 from eurocheck.ttbi.outcome3d import nadal_wheel_history
@@ -86,7 +87,7 @@ def test_the_limitations_follow_the_analysis_and_the_bridge():
     from types import SimpleNamespace
 
     def limits(method, model, bridge_type):
-        return report_context._limitations(SimpleNamespace(method=method, ttbi=SimpleNamespace(model=model), bridge_type=bridge_type))
+        return method_text.limitations(SimpleNamespace(method=method, ttbi=SimpleNamespace(model=model), bridge_type=bridge_type))
 
     assert limits("moving_load", None, "simply_supported")[:2] == [
         "Moving constant loads: no vehicle-bridge interaction other than the additional damping of EN 1991-2 6.4.6.3.1(4) where Table 6.6 damping is used; no track irregularities.",

@@ -14,8 +14,8 @@ from eurocheck.checks.evaluate import NOT_APPLICABLE, CheckResult, verdict
 from eurocheck.checks.quantities import QUANTITIES, Record
 from eurocheck.checks.rules import RuleSet
 from eurocheck.bridges.model import NotAvailable
+from eurocheck.report import method_text
 from eurocheck.report.figures import Figure
-from eurocheck.solver import modal_moving_load
 from eurocheck.units import format_quantity, ureg
 
 CONFIDENCE_TEXT = {
@@ -330,13 +330,13 @@ def build(result: AnalysisResult, checks: list[CheckResult], rule_sets: list[Rul
         "defaults": [{"key": s.key, "text": s.text, "note": s.note} for s in case.defaults_applied],
         "method": {
             "model": result.bridge.description[0].upper() + result.bridge.description[1:] + ".",
-            "solver": _solver_text(result),
+            "solver": method_text.solver_text(result),
             "modes": _mode_rows(result),
             "modes_text": (
                 f"{result.bridge.frequencies.size} mode(s), up to {result.max_mode_frequency:.2f} Hz ({next_mode}). "
                 f"EN 1990 A2.4.4.2.1(4)P asks for every mode up to max(30 Hz, 1.5 n0, n3) = {result.frequency_limit:.2f} Hz."
             ),
-            "damping": _damping_text(result),
+            "damping": method_text.damping_text(result),
             "speeds": (
                 f"{kmh(speeds[0])} to {kmh(speeds[-1])} in steps of {kmh(case.speed_step)} ({speeds.size} speeds"
                 + (", refined in 1 km/h steps around the acceleration peaks of each train)" if case.resonance_refinement else ")")
@@ -348,7 +348,7 @@ def build(result: AnalysisResult, checks: list[CheckResult], rule_sets: list[Rul
             "lm71": (
                 f"Static load models {', '.join(lm71.models)} (LM71: 4 × 250 kN at 1.6 m and 80 kN/m wherever unfavourable; SW/0, SW/2: two patches "
                 f"moved as a whole) placed in their worst positions on the influence lines. α = {lm71.alpha:g}, {lm71.Phi_name.replace('Phi', 'Φ')} with "
-                f"L_Φ = {lm71.L_Phi:.2f} m{_cover_text(case)}. Governing deflection α·Φ·{lm71.per_span[0].model if len(lm71.per_span) == 1 else 'load'} = {lm71.deflection * 1e3:.3f} mm."
+                f"L_Φ = {lm71.L_Phi:.2f} m{method_text.cover_text(case)}. Governing deflection α·Φ·{lm71.per_span[0].model if len(lm71.per_span) == 1 else 'load'} = {lm71.deflection * 1e3:.3f} mm."
                 + ("" if lm71.twist is not None else f" Deck twist: {lm71.twist_reason}.")
             ),
             "static_rows": _static_rows(result),
@@ -360,86 +360,6 @@ def build(result: AnalysisResult, checks: list[CheckResult], rule_sets: list[Rul
         "design_effect": _design_effect(result),
         "figures": _figures(result, checks),
         "notes": list(result.notes),
-        "limitations": [text for text in _limitations(case) if text],
+        "limitations": method_text.limitations(case),
         "n0": f"{result.n0:.3f} Hz",
     }
-
-
-def _solver_text(result: AnalysisResult) -> str:
-    step = f"step {1e3 * result.trains[0].sweep.time_step:.3f} ms"
-    if result.case.method == "ttbi":
-        return _ttbi_solver_text(result.case)
-    shapes = "a simple span's sines as Hermite cubics, " if result.bridge.beam is not None else ""
-    return (
-        f"Moving constant axle loads, modal superposition over piecewise-cubic mode shapes ({shapes}{result.bridge.modal.shapes.breakpoints.size - 1} "
-        "pieces). While every axle stays on one piece the modal force is a cubic in time and the modal equation is solved exactly "
-        "(cubic particular solution plus free vibration); the solution is carried from one axle-breakpoint crossing to the next and "
-        f"sampled on a uniform grid ({step}, {modal_moving_load.SAMPLES_PER_PERIOD} samples per period of the highest frequency), "
-        f"exact at the samples. Between samples within {100 * modal_moving_load.CANDIDATE_MARGIN:g} % of the maximum whose slopes "
-        "change sign the crest is solved exactly (Newton's method on the exact derivative, split where an axle crosses a kink of a "
-        "shape, such as a support); the free vibration after the last axle is followed until a bound on it falls below the maximum."
-    )
-
-
-def _ttbi_solver_text(case) -> str:
-    """Section 3.3 for a coupled run: the vertical-plane model or the 3D one."""
-    integration = "integrated by Zhai's explicit two-step method (1996), the bridge's modes by their exact solution over each step. "
-    if case.ttbi.model == "3d":
-        return (
-            "Coupled train-track-bridge interaction in three dimensions: the bridge by its modes at each of the two rails (vertical, and "
-            "lateral and torsional where the bridge model has them); every vehicle as rigid carbodies and bogies (lateral, vertical, roll, pitch, yaw) and wheelsets (lateral, "
-            "vertical, roll, yaw) joined by primary and secondary suspensions in three directions; at each wheel the contact geometry "
-            "tabulated from the wheel and rail profiles against the wheelset's lateral shift (tread and flange), Hertz's one-sided normal "
-            f"force and Kalker's linear creep forces with Shen-Hedrick-Elkins saturation; {integration}"
-            "Per wheel, Q and Y low-pass filtered at 20 Hz (4th-order Butterworth, zero phase) before the unloading 1 − Q/Q0 and the "
-            "Nadal quotient Y/Q are formed; per wheelset the sum of guiding forces with its 2 m sliding mean; carbody accelerations "
-            "band-passed 0.4-4 Hz; maxima while the wheel, the wheelset or the bogie is over the deck; deck maxima over the whole passage."
-        )
-    return (
-        "Coupled train-track-bridge interaction in the vertical plane: the bridge by its modes, every vehicle as rigid carbodies "
-        "and bogies (bounce, pitch) and wheelsets (bounce) joined by linear primary and secondary suspensions (a sprung-mass vehicle: "
-        f"one mass on one spring and damper), Hertzian one-sided (or rigid) wheel-rail contact, {integration}Wheel forces low-pass filtered at "
-        "20 Hz (4th-order Butterworth, zero phase) for the unloading 1 − Q/Q0; carbody accelerations above the bogies band-passed "
-        "0.4-4 Hz; both maxima taken while the wheel or the bogie is over the deck; deck maxima over the whole passage."
-    )
-
-
-#: Section 6: what the bridge model leaves out, by bridge type.
-_BRIDGE_LIMITATIONS = {
-    "simply_supported": ("Uniform simply supported Euler-Bernoulli beam (torsion, where given, St Venant's without warping); no shear "
-                         "deformation, rotary inertia or track-structure interaction."),
-    "continuous": "Euler-Bernoulli beam of cubic finite elements; no shear deformation, rotary inertia or track-structure interaction.",
-    "modal": "The bridge is the imported modes or reduced model as given: what the model that produced them leaves out, they leave out.",
-}
-
-
-def _limitations(case) -> list[str]:
-    """Section 6: what the analysis that ran leaves out (its method, its model, its bridge)."""
-    if case.method != "ttbi":
-        dynamics = ("Moving constant loads: no vehicle-bridge interaction other than the additional damping of EN 1991-2 6.4.6.3.1(4) "
-                    "where Table 6.6 damping is used; no track irregularities.")  # fmt: skip
-    elif case.ttbi.model == "3d":
-        dynamics = ("3D coupled analysis: rigid bodies without a longitudinal freedom, and linear suspensions (no friction damping, bump "
-                    "stops or nonlinear dampers: a freight car's friction wedges enter as a linear equivalent damping); one wheel-rail pair "
-                    "for every wheel; straight track or one constant curve with cant over the whole model.")  # fmt: skip
-    else:
-        dynamics = ("Vertical-plane coupled analysis: one averaged rail, vehicles in bounce and pitch; no lateral, roll or yaw dynamics, "
-                    "so the Nadal quotient, the guiding forces and the lateral responses are not computed.")  # fmt: skip
-    return [
-        dynamics,
-        _BRIDGE_LIMITATIONS[case.bridge_type] if case.bridge_type in _BRIDGE_LIMITATIONS else "",
-        "Deck twist, end rotations and comfort (EN 1990 A2.4.4.3) are checked only where the rule sets above list them.",
-    ]
-
-
-def _damping_text(result: AnalysisResult) -> str:
-    z = result.bridge.damping_ratios
-    if np.ptp(z) == 0:
-        return f"ζ = {100 * z[0]:.3f} % for every mode: {result.damping.source}."
-    return f"ζ = {100 * z.min():.3f} % to {100 * z.max():.3f} % by mode: {result.damping.source}."
-
-
-def _cover_text(case) -> str:
-    if case.cover_depth is None or case.cover_depth <= 1.0:
-        return ""
-    return f", reduced for {case.cover_depth:.2f} m of cover (EN 1991-2 6.4.5.2(4))"
