@@ -188,6 +188,34 @@ def test_profile_file_per_rail_runs_the_ttbi_on_the_mean_of_the_rails(write_toml
         load(write_toml(text))
 
 
+def test_a_measured_level_file_is_placed_and_tapered_as_the_3d_rails_are(write_toml, tmp_path):
+    """The vertical-plane model's measured profile (ttbi.profile_file, irregularity = "file"): a
+    file of 1 mm from 0 to 40 m lies on the route at its x, zero outside, each end tapered to zero
+    over a quarter of its length (10 m, smoothstep 3 t^2 - 2 t^3: 0.5 mm 5 m inside either end;
+    it stepped from 0 to 1 mm under the wheels before); a 40 m file has no sigma in 3-25 m (under
+    75 m), a 200 m sine of wavelength 10 m the sine's, sqrt(1/2) of its amplitude within 3 %
+    (sigma over the file, not over the route's zeros), both stated in the input record."""
+    from conftest import MINIMAL
+    from eurocheck.config.loader import load
+
+    measured = (np.array([0.0, 40.0]), np.array([1e-3, 1e-3]))
+    (run,), sigmas, target = profiles("file", 1, 1, -100.0, 200.0, measured)
+    at = lambda x: float(np.interp(x, run.x0 + run.dx * np.arange(run.r.size), run.r))  # noqa: E731
+    assert [at(x) for x in (-1.0, 0.0, 5.0, 10.0, 20.0, 30.0, 35.0, 40.0, 41.0)] == pytest.approx([0, 0, 0.5e-3, 1e-3, 1e-3, 1e-3, 0.5e-3, 0, 0], abs=1e-15)
+    assert sigmas == [] and target is None
+    text = MINIMAL.replace('method = "moving_load"', 'method = "ttbi"') + '[ttbi]\nirregularity = "file"\nprofile_file = "profile.csv"\n'
+    (tmp_path / "profile.csv").write_text("x [m],r [mm]\n0,1\n40,1\n")
+    record = next(s for s in load(write_toml(text)).settings if s.key == "ttbi.profile_file")
+    assert "tapered to zero over 10 m" in record.note and "over the file: not measured (the file is under 75 m)" in record.note
+    x = np.arange(0.0, 200.0001, 0.05)
+    (tmp_path / "profile.csv").write_text("x [m],r [mm]\n" + "\n".join(f"{float(v)!r},{float(np.sin(2 * np.pi * v / 10.0))!r}" for v in x) + "\n")
+    case = load(write_toml(text))
+    _, sigmas, _ = profiles("file", 1, 1, -100.0, 500.0, case.measured_profile)
+    assert sigmas == [pytest.approx(np.sqrt(0.5) * 1e-3, rel=0.03)]
+    record = next(s for s in case.settings if s.key == "ttbi.profile_file")
+    assert f"over the file: level {1e3 * sigmas[0]:.2f} mm" in record.note and "tapered to zero over 20 m" in record.note
+
+
 def _one_car_3d(irregularity: str) -> str:
     """bridge.toml text: MINIMAL's 20 m span crossed at 160 km/h in 3D by one car of
     tests/test_vehicles_3d.py, 20 m approaches, with the given [ttbi] irregularity lines."""

@@ -22,7 +22,7 @@ from eurocheck.io.csv_table import Column, read_table
 from eurocheck.trains.hslm import HSLM_A_NAMES
 from eurocheck.ttbi.catalogue import VEHICLE_NAMES, vehicle_train
 from eurocheck.ttbi.custom_cars import custom_car_3d
-from eurocheck.ttbi.irregularity import PROFILE_CLASSES
+from eurocheck.ttbi.irregularity import PROFILE_CLASSES, file_sigma, measured_taper
 from eurocheck.ttbi.track import BALLAST_LATERAL_C, BALLAST_LATERAL_K
 from eurocheck.ttbi.track_keys import PRESET_SOURCES, user_track
 from eurocheck.ttbi.vehicles import conventional_cars, sprung_mass_train
@@ -242,9 +242,17 @@ def _read_profile(ctx: InputContext, profile_file: str) -> tuple | None:
         per_rail = "r" not in table.columns and {"z_left", "z_right"} <= set(table.columns)
         if "r" not in table.columns and not per_rail:
             raise InputError([Problem(str(profile_path), "ttbi.profile_file", "a column 'r [m]', or 'z_left [m]' and 'z_right [m]' (per rail; the vertical-plane model runs on their mean)", "neither")])
-        ctx.record("ttbi.profile_file", profile_file, False, f"measured profile{' per rail (level: their mean)' if per_rail else ''}, {table.columns['x'][0]:g} m to {table.columns['x'][-1]:g} m (zero outside)")
+        x = table.columns["x"]
         r = 0.5 * (table.columns["z_left"] + table.columns["z_right"]) if per_rail else table.columns["r"]
-        return (table.columns["x"], r)
+        if x.size >= 2 and np.all(np.diff(x) > 0):
+            sigma = file_sigma(x, r)
+            ctx.record(
+                "ttbi.profile_file", profile_file, False,
+                f"measured profile{' per rail (level: their mean)' if per_rail else ''}, {x[0]:g} m to {x[-1]:g} m from the deck's start "
+                f"(zero outside, each end tapered to zero over {measured_taper(x[0], x[-1]):.3g} m); sigma in 3-25 m over the file: "
+                + (f"level {1e3 * sigma:.2f} mm" if np.isfinite(sigma) else "not measured (the file is under 75 m)"),
+            )  # fmt: skip
+        return (x, r)
     except InputError as exc:
         ctx.problems.extend(exc.problems)
         return None
@@ -254,7 +262,6 @@ def _read_rail_profiles(ctx: InputContext, profile_file: str):
     """ttbi.profile_file per rail for the 3D model (rail_irregularity.read_rail_profiles: x,
     z_left, z_right and optionally y_left, y_right), recorded with its length and sigmas; None
     with the file's problems."""
-    from eurocheck.ttbi.model3d import measured_taper
     from eurocheck.ttbi.rail_irregularity import read_rail_profiles
 
     path = ctx.path.parent / profile_file
@@ -270,7 +277,7 @@ def _read_rail_profiles(ctx: InputContext, profile_file: str):
     ctx.record(
         "ttbi.profile_file", profile_file, False,
         f"measured profiles per rail, vertical{' and lateral' if lateral else ' only (no alignment or gauge: y_left, y_right absent)'}, "
-        f"{rails.x[0]:g} m to {rails.x[-1]:g} m from the deck's start (zero outside, each end tapered to zero over {measured_taper(rails):.3g} m)"
+        f"{rails.x[0]:g} m to {rails.x[-1]:g} m from the deck's start (zero outside, each end tapered to zero over {measured_taper(rails.x[0], rails.x[-1]):.3g} m)"
         f"; sigma in 3-25 m over the file: {sigmas}",
     )  # fmt: skip
     return rails

@@ -41,7 +41,8 @@ def ttbi_section(result: AnalysisResult, checks: list[CheckResult]) -> dict:
     if first.profile_sigma_d1:
         measured = ", ".join(f"{1e3 * v:.2f}" for v in first.profile_sigma_d1)
         target = f"; PSD target {1e3 * first.profile_sigma_target:.2f} mm" if first.profile_sigma_target is not None else ""
-        sigma = f"σ in the D1 band (3-25 m, 4th-order Butterworth): {measured} mm for the profiles used{target}."
+        over = "over the measured file (ttbi.profile_file)" if settings.irregularity == "file" else "for the profiles used"
+        sigma = f"σ in the D1 band (3-25 m, 4th-order Butterworth): {measured} mm {over}{target}."
     check = result.ttbi_step_check
     step = f"Time step {1e3 * first.time_step:.4f} ms (1/40 of the shortest contact or suspension period, within the track's stability limit; the bridge's modes are integrated exactly over each step)."
     if check is not None:

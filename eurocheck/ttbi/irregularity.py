@@ -26,6 +26,10 @@ _FRA_OMEGA_C = 0.8245  # [rad/m]
 CONTACT_HALF_DISTANCE = 0.75
 #: fewest multiples of the band's longest wavelength a record needs before its sigma is measured
 _MIN_RECORD_WAVELENGTHS = 3.0
+#: A profile fades in over this length from where the first wheel stands at rest, and each end of a
+#: measured file is tapered to zero over it (a quarter of a shorter file), so that no rail steps
+#: from zero under a wheel [m]
+FADE_IN = 20.0
 
 
 def S_german(Omega: np.ndarray, A_v: float) -> np.ndarray:
@@ -245,3 +249,38 @@ def band_sigma_expected(profile: ProfileClass, band: tuple[float, float] = D1_BA
     """sqrt of the level PSD integrated over the band: the sigma a long realisation should show [m]."""
     Omega = np.geomspace(2 * np.pi / band[1], 2 * np.pi / band[0], 4001)
     return float(np.sqrt(np.trapezoid(psd(profile, Omega), Omega)))
+
+
+def smoothstep(ramp: np.ndarray) -> np.ndarray:
+    """3 t^2 - 2 t^3 of t clipped to [0, 1]: 0 to 1 with zero slope at both ends [-]."""
+    t = np.clip(ramp, 0.0, 1.0)
+    return 3 * t**2 - 2 * t**3
+
+
+def measured_taper(x_first: float, x_last: float) -> float:
+    """Length [m] over which each end of a measured file from x_first to x_last [m] is tapered to
+    zero: FADE_IN, or a quarter of a shorter file."""
+    return min(FADE_IN, 0.25 * float(x_last - x_first))
+
+
+def placed_measured(x: np.ndarray, x_file: np.ndarray, r_file: np.ndarray) -> np.ndarray:
+    """A measured profile r_file at x_file [m] interpolated onto the grid x [m], zero outside the
+    file's range and tapered to zero over `measured_taper` at each end of the file [m]."""
+    taper = measured_taper(x_file[0], x_file[-1])
+    fade = smoothstep(np.minimum(x - x_file[0], x_file[-1] - x) / taper)
+    return fade * np.interp(x, x_file, r_file, left=0.0, right=0.0)
+
+
+def record_sigma(x: np.ndarray, r: np.ndarray, band: tuple[float, float] = D1_BAND) -> float:
+    """`band_sigma` of a record on the uniform grid x [m], NaN for one shorter than
+    _MIN_RECORD_WAVELENGTHS of the band's longest wavelength (its sigma is not measurable) [m]."""
+    if x[-1] - x[0] < _MIN_RECORD_WAVELENGTHS * band[1]:
+        return float("nan")
+    return band_sigma(x, r, band)
+
+
+def file_sigma(x_file: np.ndarray, r_file: np.ndarray, step: float = 0.05) -> float:
+    """`record_sigma` of a measured profile (x_file ascending, not necessarily uniform [m])
+    resampled linearly on a uniform grid of `step` [m] over its own range [m]."""
+    x = np.arange(x_file[0], x_file[-1] + 0.5 * step, step)
+    return record_sigma(x, np.interp(x, x_file, r_file))

@@ -34,7 +34,8 @@ import numpy as np
 from eurocheck.bridges.modal import ModalBridge
 from eurocheck.ttbi.crossing3d import Bridge3D, ContactTables, Curve, RailIrregularities, Vehicle3D
 from eurocheck.ttbi.rail_irregularity import RailProfiles
-from eurocheck.ttbi.simulate import FADE_IN, TTBIError, hertz_constant
+from eurocheck.ttbi.irregularity import FADE_IN, placed_measured, smoothstep
+from eurocheck.ttbi.simulate import TTBIError, hertz_constant
 from eurocheck.ttbi.track import TrackModel
 from eurocheck.ttbi.track3d import Track3DError, check_track_3d
 from eurocheck.ttbi.vehicles import VehicleTrain
@@ -194,8 +195,7 @@ def rail_irregularities(profiles: RailProfiles | None, start: float) -> RailIrre
     x = np.asarray(profiles.x, dtype=float)
     if not (x[0] <= start and np.allclose(np.diff(x), x[1] - x[0])):
         raise Model3DError("the irregularities need a uniform grid that starts at or before the first wheelset")
-    ramp = np.clip((x - start) / FADE_IN, 0.0, 1.0)
-    fade = 3 * ramp**2 - 2 * ramp**3
+    fade = smoothstep((x - start) / FADE_IN)
     rails = [fade * np.asarray(r, dtype=float) for r in (profiles.z_left, profiles.z_right, profiles.y_left, profiles.y_right)]
     return RailIrregularities(float(x[0]), float(x[1] - x[0]), *rails)
 
@@ -270,19 +270,11 @@ def sweep_profiles_3d(bridge: ModalBridge, train: VehicleTrain, irregularity: st
     return runs, sigmas, level_sigma_target(cls)
 
 
-def measured_taper(measured: RailProfiles) -> float:
-    """Length [m] over which each end of a measured file is tapered to zero: FADE_IN, or a quarter
-    of a shorter file."""
-    return min(FADE_IN, 0.25 * float(measured.x[-1] - measured.x[0]))
-
-
 def _on_grid(measured: RailProfiles, x: np.ndarray) -> RailProfiles:
     """The measured rails interpolated onto the crossing's grid x [m], placed by their x (0 at the
-    deck's start), zero outside their range and tapered to zero over measured_taper at each end of
-    the file (smoothstep), so that the rails do not step from zero to the file's first value under
-    the wheels; the sigmas stay those measured over the file."""
-    taper = measured_taper(measured)
-    ramp = np.clip(np.minimum(x - measured.x[0], measured.x[-1] - x) / taper, 0.0, 1.0)
-    fade = 3 * ramp**2 - 2 * ramp**3
-    rails = [fade * np.interp(x, measured.x, r, left=0.0, right=0.0) for r in (measured.z_left, measured.z_right, measured.y_left, measured.y_right)]
+    deck's start), zero outside their range and tapered to zero at each end of the file
+    (irregularity.placed_measured, as the vertical-plane model places its file), so that the rails
+    do not step from zero to the file's first value under the wheels; the sigmas stay those
+    measured over the file."""
+    rails = [placed_measured(x, measured.x, r) for r in (measured.z_left, measured.z_right, measured.y_left, measured.y_right)]
     return dataclasses.replace(measured, x=x, z_left=rails[0], z_right=rails[1], y_left=rails[2], y_right=rails[3])

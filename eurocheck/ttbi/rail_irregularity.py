@@ -38,6 +38,7 @@ from eurocheck.ttbi.irregularity import (
     band_sigma,
     cosine_sum,
     random_phases,
+    record_sigma,
     scaled_to_sigma,
     wave_grid,
 )
@@ -177,6 +178,5 @@ def read_rail_profiles(path: Path, key: str = "ttbi.profile_file", step: float =
         raise InputError([Problem(str(path), key, "columns y_left and y_right together, or neither", "only one of them")])
     measured = RailProfiles(x, on_grid["z_left"], on_grid["z_right"], on_grid["y_left"], on_grid["y_right"], None, ())
     names = COMPONENTS if lateral else ("level", "cross_level")
-    measurable = x[-1] - x[0] >= 3 * D1_BAND[1]
-    sigmas = tuple(ComponentSigma(n, D1_BAND, band_sigma(x, measured.component(n)) if measurable else float("nan"), None, "measured") for n in names)
+    sigmas = tuple(ComponentSigma(n, D1_BAND, record_sigma(x, measured.component(n)), None, "measured") for n in names)
     return RailProfileSet(str(path), (dataclasses.replace(measured, sigmas=sigmas),))

@@ -20,6 +20,7 @@ import scipy.interpolate
 from eurocheck.bridges.modal import ModalBridge
 from eurocheck.interrupts import deferred_interrupts
 from eurocheck.ttbi import _kernel, _track_kernel
+from eurocheck.ttbi.irregularity import FADE_IN, smoothstep
 from eurocheck.ttbi.track import TrackModel, rail_height, stable_time_step, static_deflection
 from eurocheck.ttbi.track import mesh as track_mesh
 from eurocheck.ttbi.vehicles import VehicleTrain
@@ -27,7 +28,6 @@ from eurocheck.ttbi.vehicles import VehicleTrain
 #: Hertz constant of a 0.43 m wheel on a UIC60 rail, Zhai's G = 3.86 R^-0.115 1e-8 m/N^(2/3),
 #: C_H = G^-1.5 (shared/domain/models.md [public, verify]).
 WHEEL_RADIUS = 0.43  # [m]
-FADE_IN = 20.0  # [m]
 #: Time step: this fraction of the shortest period of the contact or of the suspensions (the bridge's
 #: modes are integrated exactly over each step and set no limit).
 STEP_FRACTION = 1.0 / 40.0
@@ -198,8 +198,7 @@ def crossing(
 
 def faded_profile(x: np.ndarray, r: np.ndarray) -> Profile:
     """A profile on the grid x (uniform) with r faded in over its first FADE_IN metres."""
-    ramp = np.clip((x - x[0]) / FADE_IN, 0.0, 1.0)
-    return Profile(float(x[0]), float(x[1] - x[0]), r * (3 * ramp**2 - 2 * ramp**3))
+    return Profile(float(x[0]), float(x[1] - x[0]), r * smoothstep((x - x[0]) / FADE_IN))
 
 
 #: Track beyond the extreme wheel positions, so that the rail's free ends stay far from every wheel [m].

@@ -10,7 +10,7 @@ import numpy as np
 
 from eurocheck.bridges.modal import ModalBridge
 from eurocheck.solver.moving_load import SweepResult, TimeHistory
-from eurocheck.ttbi.irregularity import PROFILE_CLASSES, band_sigma, level_profile, level_sigma_target
+from eurocheck.ttbi.irregularity import PROFILE_CLASSES, band_sigma, file_sigma, level_profile, level_sigma_target, placed_measured
 from eurocheck.ttbi.processing import CrossingMaxima, first_contact_loss, low_pass, maxima
 from eurocheck.ttbi.safety_envelope import SafetyEnvelope, SafetyEnvelopeBuilder, crossing_values
 from eurocheck.ttbi.simulate import CrossingResult, Profile, crossing, faded_profile
@@ -110,13 +110,15 @@ class TTBISweep:
 
 def profiles(irregularity: str, realisations: int, seed: int, start: float, end: float, measured=None) -> tuple[list[Profile | None], list[float], float | None]:
     """The realisations of the chosen class on [start, end] (faded in), their D1 sigmas and the
-    target; [None] for level track; the measured profile (x, r) for 'file' (zero outside it)."""
+    target; [None] for level track; for 'file' the measured profile (x, r) placed by its x, zero
+    outside it and tapered at its ends (`placed_measured`, as the 3D model places its rails), with
+    its sigma over the file (none under 75 m)."""
     if irregularity == "none":
         return [None], [], None
     if irregularity == "file":
         x = np.arange(start, end + PROFILE_STEP, PROFILE_STEP)
-        r = np.interp(x, measured[0], measured[1], left=0.0, right=0.0)
-        return [faded_profile(x, r)], [band_sigma(x, r)] if x.size * PROFILE_STEP > 60.0 else [], None
+        sigma = file_sigma(*measured)
+        return [faded_profile(x, placed_measured(x, *measured))], [sigma] if np.isfinite(sigma) else [], None
     cls = PROFILE_CLASSES[irregularity]
     x = np.arange(start, end + PROFILE_STEP, PROFILE_STEP)
     out, sigmas = [], []
