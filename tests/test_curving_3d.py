@@ -405,7 +405,31 @@ def test_the_wheelset_newton_reports_a_residual_it_cannot_lower():
 
     vehicle = SimpleNamespace(stiffness=scipy.sparse.identity(2, format="csr"), wheelset_dofs=np.array([[0, 1, -1, -1]]))
     loads = np.array([1.0, 2.0])
-    smooth = wheelset_newton(vehicle, loads, np.zeros(2), lambda j, q: np.array([-q[0], -3.0 * q[1], 0.0, 0.0]), 30, 1e-12, "smooth")
+    smooth = wheelset_newton(vehicle, loads, np.zeros(2), lambda Q: np.array([[-q[0], -3.0 * q[1], 0.0, 0.0] for q in Q]), 30, 1e-12, "smooth")
     np.testing.assert_allclose(smooth, [0.5, 0.5], rtol=1e-12)
     with pytest.raises(TTBI3DError, match="jump"):
-        wheelset_newton(vehicle, loads, np.zeros(2), lambda j, q: np.array([-10.0 * np.sign(q[0] - 0.3), 0.0, 0.0, 0.0]), 30, 1e-12, "jump")
+        wheelset_newton(vehicle, loads, np.zeros(2), lambda Q: np.array([[-10.0 * np.sign(q[0] - 0.3), 0.0, 0.0, 0.0] for q in Q]), 30, 1e-12, "jump")
+
+
+def test_the_steady_states_contact_forces_of_every_wheelset_in_one_call(power_car):
+    """_kernel3d.steady_contact_forces, the steady states' contact (every wheelset in one compiled
+    call): each wheelset's (y, z, roll, yaw) force equals, to the last bit, the sum of its two
+    wheels' forces from _kernel3d._wheel_contact at rest (left at -b0, right at +b0), with creep,
+    on a 1000 m curve, for offsets that reach both flanges (+-8 mm on S1002/60E1)."""
+    from eurocheck.ttbi import _kernel3d
+    from eurocheck.ttbi.states3d import _steady_contacts
+
+    _, vehicle, contact, b0 = power_car
+    n = vehicle.wheelset_dofs.shape[0]
+    rng = np.random.default_rng(5)
+    Q = np.column_stack([np.linspace(-8e-3, 8e-3, n), 1e-4 + 1e-5 * rng.random(n), 1e-3 * rng.standard_normal(n), 1e-3 * rng.standard_normal(n)])
+    forces = _steady_contacts(vehicle, contact, 1e-3)(Q)
+    c, work = contact, np.zeros(6)
+    for j, (y, z, roll, yaw) in enumerate(Q):
+        expected = np.zeros(4)
+        for side, s in ((0, -vehicle.b0[j]), (1, vehicle.b0[j])):
+            _kernel3d._wheel_contact(side, s, vehicle.r0[j], 1.0, z, y, roll, 0.0, 0.0, yaw, 0.0, 0.0, 0.0, 0.0, c.e, c.gamma, c.radius, c.y0, c.dy,
+                                     c.c_h, c.c_h ** (2 / 3), c.k11, c.k22, c.k23, c.k33, c.mu, 1e-3, work)  # fmt: skip
+            expected += work[:4]
+        assert np.array_equal(forces[j], expected)
+    assert np.abs(forces[:, 0]).max() > 10 * np.abs(forces[n // 2, 0])  # the flanges are reached

@@ -204,6 +204,24 @@ def _wheel_contact(i, s, r0, speed, zw, yw, phi_w, ydw, phid_w, psi_w, psid_w, z
     out[0], out[1], out[2], out[3], out[4], out[5] = fy, fz, m_roll, m_yaw, flange, touching
 
 
+@numba.njit(cache=True)
+def steady_contact_forces(q, b0, r0, e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature, out):
+    """out[j] = the contact force on wheelset j's (y, z, roll, yaw) at rest in the track-following
+    frame (every velocity zero, rails undisplaced), q[j] its (y, z, roll, yaw) [m, rad]: the
+    steady states' Newton (states3d) evaluates every wheelset in one call, not one call per
+    wheelset and side from Python."""
+    work = np.zeros(6)
+    for j in range(q.shape[0]):
+        for a in range(4):
+            out[j, a] = 0.0
+        for i in range(2):
+            s = -b0[j] if i == LEFT else b0[j]
+            _wheel_contact(i, s, r0[j], 1.0, q[j, 1], q[j, 0], q[j, 2], 0.0, 0.0, q[j, 3], 0.0, 0.0, 0.0, 0.0,
+                           e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature, work)  # fmt: skip
+            for a in range(4):
+                out[j, a] += work[a]
+
+
 @_callee
 def _take_wheel_forces(work, w, dof_z, dof_y, dof_roll, dof_yaw, Y, Q, flange, touching, force_v):
     """Wheel w's contact (`work` of _wheel_contact): its Y, Q, flange and touching flags, and its

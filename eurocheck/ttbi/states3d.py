@@ -94,17 +94,22 @@ def static_state_3d(vehicle: Vehicle3D, contact: ContactTables) -> np.ndarray:
     raise TTBI3DError("no static equilibrium of the vehicle found")
 
 
-def _steady_contact(vehicle: Vehicle3D, contact: ContactTables, j: int, q: np.ndarray, curvature: float) -> np.ndarray:
-    """Contact force on wheelset j's (y, z, roll, yaw) at rest in the track-following frame (every
-    velocity zero, rails undisplaced), its DOF values q = (y, z, roll, yaw): the creepages are
-    then those of the geometry alone (kernel docstring), whatever the speed."""
-    out, work = np.zeros(4), np.zeros(6)
+def _steady_contacts(vehicle: Vehicle3D, contact: ContactTables, curvature: float):
+    """The function Q -> contact forces on every wheelset's (y, z, roll, yaw) at rest in the
+    track-following frame (every velocity zero, rails undisplaced), Q (n_wheelsets, 4) their DOF
+    values: the creepages are then those of the geometry alone (kernel docstring), whatever the
+    speed."""
     c = contact
-    for i, s in ((0, -vehicle.b0[j]), (1, vehicle.b0[j])):
-        _kernel3d._wheel_contact(i, s, vehicle.r0[j], 1.0, q[1], q[0], q[2], 0.0, 0.0, q[3], 0.0, 0.0, 0.0, 0.0,
-                                 c.e, c.gamma, c.radius, c.y0, c.dy, c.c_h, c.c_h ** (2 / 3), c.k11, c.k22, c.k23, c.k33, c.mu, curvature, work)  # fmt: skip
-        out += (work[0], work[1], work[2], work[3])
-    return out
+    c_h23 = c.c_h ** (2 / 3)
+    b0, r0 = np.ascontiguousarray(vehicle.b0, dtype=float), np.ascontiguousarray(vehicle.r0, dtype=float)
+
+    def forces(Q: np.ndarray) -> np.ndarray:
+        out = np.zeros((Q.shape[0], 4))
+        _kernel3d.steady_contact_forces(np.ascontiguousarray(Q, dtype=float), b0, r0, c.e, c.gamma, c.radius, c.y0, c.dy, c.c_h, c_h23,
+                                        c.k11, c.k22, c.k23, c.k33, c.mu, curvature, out)  # fmt: skip
+        return out
+
+    return forces
 
 
 def steady_curving_state(vehicle: Vehicle3D, contact: ContactTables, loads: np.ndarray, curvature: float, u: np.ndarray,
@@ -114,7 +119,7 @@ def steady_curving_state(vehicle: Vehicle3D, contact: ContactTables, loads: np.n
     body moves with its frame), by `wheelset_newton` from u (the static state under `loads`,
     wheelsets centred). tolerance: on the largest step [m, rad]."""
     return wheelset_newton(
-        vehicle, loads, u, lambda j, q: _steady_contact(vehicle, contact, j, q, curvature), iterations, tolerance,
+        vehicle, loads, u, _steady_contacts(vehicle, contact, curvature), iterations, tolerance,
         f"no steady curving state found (curve radius {1 / curvature:.5g} m): check the curve, the cant and the contact tables' range" if curvature else "no steady state found",
     )
 
@@ -124,42 +129,42 @@ def steady_curving_state(vehicle: Vehicle3D, contact: ContactTables, loads: np.n
 NEWTON_RESIDUAL = 1e-8
 
 
-def wheelset_newton(vehicle: Vehicle3D, loads: np.ndarray, u: np.ndarray, wheelset_force, iterations: int, tolerance: float, failure: str) -> np.ndarray:
-    """Newton on every DOF of loads - K u + sum_j F_j(q_j) = 0, F_j = wheelset_force(j, q_j) the
-    contact force on wheelset j's (y, z, roll, yaw) q_j: the Jacobian -K plus each wheelset's 4 x 4
-    derivatives by central differences, the step halved (up to 12 times) while the residual grows.
+def wheelset_newton(vehicle: Vehicle3D, loads: np.ndarray, u: np.ndarray, wheelset_forces, iterations: int, tolerance: float, failure: str) -> np.ndarray:
+    """Newton on every DOF of loads - K u + sum_j F_j(q_j) = 0, F_j the contact force on wheelset
+    j's (y, z, roll, yaw) q_j, F = wheelset_forces(Q) for every wheelset at once (Q, F: (n_wheelsets,
+    4); F_j depends on q_j alone): the Jacobian -K plus each wheelset's 4 x 4 derivatives by central
+    differences (every wheelset's column a from one pair of calls), the step halved (up to 12
+    times) while the residual grows.
     Converged when the last step is below `tolerance` [m, rad] and the residual below
     NEWTON_RESIDUAL x |loads|; a step that no halving makes lower the residual, a singular
     Jacobian (a wheel off its rail) or `iterations` without convergence raise TTBI3DError(failure)."""
     K = vehicle.stiffness.tocsr()
     dofs = vehicle.wheelset_dofs
-    present = [np.flatnonzero(row >= 0) for row in dofs]
     u = np.array(u, dtype=float)
     small = NEWTON_RESIDUAL * max(float(np.linalg.norm(loads)), 1.0)
+    wheelset, freedom = np.nonzero(dofs >= 0)  # every wheelset DOF, wheelset by wheelset
+    # the Jacobian's entries d F_j[b] / d q_j[a]: wheelset j, column a, row b over the DOFs present
+    entry = np.array([(j, a, b) for j in range(dofs.shape[0]) for a in np.flatnonzero(dofs[j] >= 0) for b in np.flatnonzero(dofs[j] >= 0)], dtype=np.int64).reshape(-1, 3)
+    entry_rows, entry_cols = dofs[entry[:, 0], entry[:, 2]], dofs[entry[:, 0], entry[:, 1]]
 
-    def values(x, j):
-        return np.where(dofs[j] >= 0, x[np.maximum(dofs[j], 0)], 0.0)
+    def values(x):
+        return np.where(dofs >= 0, x[np.maximum(dofs, 0)], 0.0)
 
     def residual(x):
         r = loads - K @ x
-        for j, row in enumerate(dofs):
-            r[row[present[j]]] += wheelset_force(j, values(x, j))[present[j]]
+        r[dofs[wheelset, freedom]] += wheelset_forces(values(x))[wheelset, freedom]
         return r
 
     r = residual(u)
     for _ in range(iterations):
-        rows, cols, entries = [], [], []
-        for j, row in enumerate(dofs):
-            q = values(u, j)
-            for a in present[j]:
-                dq = np.zeros(4)
-                dq[a] = 1e-8
-                column = (wheelset_force(j, q + dq) - wheelset_force(j, q - dq)) / 2e-8
-                for b in present[j]:
-                    rows.append(row[b])
-                    cols.append(row[a])
-                    entries.append(column[b])
-        D = scipy.sparse.csr_matrix((entries, (rows, cols)), shape=K.shape)
+        Q = values(u)
+        columns = np.zeros((4,) + Q.shape)
+        for a in range(4):
+            dQ = np.zeros_like(Q)
+            dQ[:, a] = 1e-8
+            columns[a] = (wheelset_forces(Q + dQ) - wheelset_forces(Q - dQ)) / 2e-8
+        entries = columns[entry[:, 1], entry[:, 0], entry[:, 2]]
+        D = scipy.sparse.csr_matrix((entries, (entry_rows, entry_cols)), shape=K.shape)
         with warnings.catch_warnings():  # a singular Jacobian (a wheel off its rail) gives NaN: refused below
             warnings.simplefilter("ignore", scipy.sparse.linalg.MatrixRankWarning)
             step = scipy.sparse.linalg.spsolve((D - K).tocsc(), -r)

@@ -65,11 +65,11 @@ def _steady_on_rails(vehicle, contact, loads: np.ndarray, u: np.ndarray, rails: 
     """loads - K u + contact(u on `rails`) = 0 on every DOF, the contact at rest, by
     states3d.wheelset_newton (the scheme of steady_curving_state, on displaced rails)."""
 
-    def wheelset_force(j, q):
-        return sum(_side_contact(vehicle, contact, j, i, q, rails[j], speed, curvature) for i in range(2))
+    def wheelset_forces(Q):
+        return np.array([sum(_side_contact(vehicle, contact, j, i, q, rails[j], speed, curvature) for i in range(2)) for j, q in enumerate(Q)])
 
     try:
-        return wheelset_newton(vehicle, loads, u, wheelset_force, iterations, tolerance, "no steady state of the vehicle on the deflected track found")
+        return wheelset_newton(vehicle, loads, u, wheelset_forces, iterations, tolerance, "no steady state of the vehicle on the deflected track found")
     except TTBI3DError as exc:
         raise Track3DError(str(exc)) from exc
 
