@@ -5,9 +5,14 @@
 Nadal and the sum of guiding forces while on the deck, and the train's linear critical speed with
 this wheel-rail pair (ttbi.critical_speed, searched up to 1.5 x 390 km/h).
 
+With `--s1002-alert-limit`: the same with S1002 wheels on the 60E1 rails (inclined 1:40) on the
+alert-limit track with D5.1's slab track (track "ballastless"), yaw damping 250 and 1000 kN s/m:
+does a real wheel profile, with dampers enough to run, bring Nadal near D5.1 Table 12's 0.12?
+
 A sensitivity run, not a timing: the catalogue trains take no yaw damper through bridge.toml, so
 the script replaces vehicles.HSLM_3D before the example is loaded. Run as
-`python benchmarks/d51_yaw_dampers.py` (about a minute per damper value, one core).
+`python benchmarks/d51_yaw_dampers.py [--s1002-alert-limit]` (one to two minutes per damper value,
+one core).
 """
 
 from __future__ import annotations
@@ -22,12 +27,19 @@ DAMPING = (0.0, 250e3, 1000e3)
 SEMI_SPACING = 1.3  # [m] [assumed]
 
 
-def at_390_kmh(folder: Path) -> Path:
-    """The example restricted to 390 km/h."""
+def at_390_kmh(folder: Path, s1002_alert_limit: bool = False) -> Path:
+    """The example restricted to 390 km/h (with S1002 wheels on the alert-limit slab track)."""
     text = EXAMPLE.read_text(encoding="utf-8")
-    for old, new in (('speed_min = "380 km/h"', 'speed_min = "390 km/h"'), ('speed_max = "400 km/h"', 'speed_max = "390 km/h"')):
+    changes = [('speed_min = "380 km/h"', 'speed_min = "390 km/h"'), ('speed_max = "400 km/h"', 'speed_max = "390 km/h"')]
+    if s1002_alert_limit:
+        changes += [
+            ('irregularity = "d51-high-quality"', 'irregularity = "d51-alert-limit"'),
+            ('track = "none"', 'track = "ballastless"'),
+            ('wheel = "conical"\nconicity = "1:40"\nflange_angle = "70 deg"\n', 'wheel = "S1002"\n'),
+        ]
+    for old, new in changes:
         if old not in text:
-            raise SystemExit(f"{EXAMPLE}: the line {old!r} is no longer there; update this script")
+            raise SystemExit(f"{EXAMPLE}: the text {old!r} is no longer there; update this script")
         text = text.replace(old, new)
     path = folder / "bridge.toml"
     path.write_text(text, encoding="utf-8")
@@ -55,13 +67,15 @@ def maxima(path: Path, yaw_damping: float) -> tuple[float, float, float, str]:
 
 
 def main() -> None:
+    import sys
+
+    s1002_alert_limit = "--s1002-alert-limit" in sys.argv[1:]
     with tempfile.TemporaryDirectory() as folder:
-        path = at_390_kmh(Path(folder))
+        path = at_390_kmh(Path(folder), s1002_alert_limit)
         print("yaw damping [kN s/m per damper] | unloading | Nadal Y/Q | sum Y (2 m) [kN] | critical speed")
-        for c in DAMPING:
+        for c in (250e3, 1000e3) if s1002_alert_limit else DAMPING:
             unloading, nadal, guiding, critical = maxima(path, c)
             print(f"{c / 1e3:>31.0f} | {unloading:9.4f} | {nadal:9.4f} | {guiding / 1e3:16.2f} | {critical}")
-
 
 if __name__ == "__main__":
     main()

@@ -194,7 +194,8 @@ def test_a_measured_level_file_is_placed_and_tapered_as_the_3d_rails_are(write_t
     over a quarter of its length (10 m, smoothstep 3 t^2 - 2 t^3: 0.5 mm 5 m inside either end;
     it stepped from 0 to 1 mm under the wheels before); a 40 m file has no sigma in 3-25 m (under
     75 m), a 200 m sine of wavelength 10 m the sine's, sqrt(1/2) of its amplitude within 3 %
-    (sigma over the file, not over the route's zeros), both stated in the input record."""
+    (sigma over the file, not over the route's zeros), both stated in the input record; a file of
+    one row is refused (exit 2), as the 3D model's reader refuses it."""
     from conftest import MINIMAL
     from eurocheck.config.loader import load
 
@@ -214,6 +215,9 @@ def test_a_measured_level_file_is_placed_and_tapered_as_the_3d_rails_are(write_t
     assert sigmas == [pytest.approx(np.sqrt(0.5) * 1e-3, rel=0.03)]
     record = next(s for s in case.settings if s.key == "ttbi.profile_file")
     assert f"over the file: level {1e3 * sigmas[0]:.2f} mm" in record.note and "tapered to zero over 20 m" in record.note
+    (tmp_path / "profile.csv").write_text("x [m],r [mm]\n5,1\n")  # one row: no length to taper over
+    with pytest.raises(InputError, match="at least two rows"):
+        load(write_toml(text))
 
 
 def _one_car_3d(irregularity: str) -> str:

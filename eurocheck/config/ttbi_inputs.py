@@ -237,12 +237,13 @@ def _read_profile(ctx: InputContext, profile_file: str) -> tuple | None:
     try:
         optional = [Column(name, LENGTH, required=False) for name in ("r", "z_left", "z_right")]
         table = read_table(profile_path, [Column("x", LENGTH), *optional], "ttbi.profile_file")
-        if np.any(np.diff(table.columns["x"]) <= 0):
-            ctx.problems.append(Problem(str(profile_path), "ttbi.profile_file", "positions x ascending", "x not ascending"))
+        x = table.columns["x"]
+        if x.size < 2 or np.any(np.diff(x) <= 0):
+            found = f"{x.size} row(s)" + (", not ascending" if x.size >= 2 else "")
+            ctx.problems.append(Problem(str(profile_path), "ttbi.profile_file", "positions x strictly ascending, at least two rows", found))
         per_rail = "r" not in table.columns and {"z_left", "z_right"} <= set(table.columns)
         if "r" not in table.columns and not per_rail:
             raise InputError([Problem(str(profile_path), "ttbi.profile_file", "a column 'r [m]', or 'z_left [m]' and 'z_right [m]' (per rail; the vertical-plane model runs on their mean)", "neither")])
-        x = table.columns["x"]
         r = 0.5 * (table.columns["z_left"] + table.columns["z_right"]) if per_rail else table.columns["r"]
         if x.size >= 2 and np.all(np.diff(x) > 0):
             sigma = file_sigma(x, r)
