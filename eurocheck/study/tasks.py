@@ -20,7 +20,7 @@ from eurocheck.config.loader import Case
 from eurocheck.study.cases import StudyCase
 
 #: Bump when what a task stores changes without a new eurocheck version (old results then recompute).
-STORE_FORMAT = 5  # 5: irregularity profiles summed in blocks (last bits); 4: the 3D TTBI runs line.radius, phi_dyn NaN where no crossing loaded the deck
+STORE_FORMAT = 6  # 6: a measured profile is tapered at both ends of its file (vertical model); 5: irregularity profiles summed in blocks (last bits); 4: the 3D TTBI runs line.radius, phi_dyn NaN where no crossing loaded the deck
 
 
 @dataclass(frozen=True)
