@@ -17,7 +17,7 @@ This script runs examples/d51-slab-25m-3d at 390 km/h (rigid rails, the 1:40 con
 catalogue's HSLM-A3 and the same train with centred end coaches) on both realisations of the
 high-quality and of the alert-limit track, and prints the largest unloading on the deck against
 each wheel's static load (eurocheck's definition) and against P/2. A sensitivity run, not a
-timing: `python benchmarks/d51_static_wheel_loads.py` (about 2 minutes, one core).
+timing: `python benchmarks/d51_static_wheel_loads.py` (about a minute, one core).
 """
 
 from __future__ import annotations

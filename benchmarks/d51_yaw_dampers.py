@@ -73,9 +73,10 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as folder:
         path = at_390_kmh(Path(folder), s1002_alert_limit)
         print("yaw damping [kN s/m per damper] | unloading | Nadal Y/Q | sum Y (2 m) [kN] | critical speed")
-        for c in (250e3, 1000e3) if s1002_alert_limit else DAMPING:
+        for c in DAMPING[1:] if s1002_alert_limit else DAMPING:
             unloading, nadal, guiding, critical = maxima(path, c)
             print(f"{c / 1e3:>31.0f} | {unloading:9.4f} | {nadal:9.4f} | {guiding / 1e3:16.2f} | {critical}")
+
 
 if __name__ == "__main__":
     main()

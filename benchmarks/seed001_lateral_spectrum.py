@@ -71,5 +71,6 @@ def main() -> None:
         print(f"{kmh:12.0f} | {deck:30.2f} | {load:35.2f} | {kmh / 3.6 / KINEMATIC_WAVELENGTH:16.2f}")
     print(f"loaded lateral frequency (seed 001 eq. 8): {LOADED_FREQUENCY} Hz; the modes file's lateral mode: 2.0 Hz")
 
+
 if __name__ == "__main__":
     main()

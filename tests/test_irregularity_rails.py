@@ -189,8 +189,9 @@ def test_profile_file_per_rail_runs_the_ttbi_on_the_mean_of_the_rails(write_toml
 
 
 def test_a_measured_level_file_is_placed_and_tapered_as_the_3d_rails_are(write_toml, tmp_path):
-    """The vertical-plane model's measured profile (ttbi.profile_file, irregularity = "file"): a
-    file of 1 mm from 0 to 40 m lies on the route at its x, zero outside, each end tapered to zero
+    """The vertical-plane model's measured profile (ttbi.profile_file, irregularity = "file"),
+    placed by irregularity.placed_measured, the function the 3D model's rails go through
+    (model3d._on_grid): a file of 1 mm from 0 to 40 m lies on the route at its x, zero outside, each end tapered to zero
     over a quarter of its length (10 m, smoothstep 3 t^2 - 2 t^3: 0.5 mm 5 m inside either end;
     it stepped from 0 to 1 mm under the wheels before); a 40 m file has no sigma in 3-25 m (under
     75 m), a 200 m sine of wavelength 10 m the sine's, sqrt(1/2) of its amplitude within 3 %

@@ -18,7 +18,7 @@ from eurocheck.config.magnitudes import bounded_quantities
 from eurocheck.config.train_inputs import TrainSet
 from eurocheck.config.wheel_rail_inputs import resolve_wheel_rail
 from eurocheck.errors import InputError, Problem
-from eurocheck.io.csv_table import Column, read_table
+from eurocheck.io.csv_table import Column, positions_problem, read_table
 from eurocheck.trains.hslm import HSLM_A_NAMES
 from eurocheck.ttbi.catalogue import VEHICLE_NAMES, vehicle_train
 from eurocheck.ttbi.custom_cars import custom_car_3d
@@ -238,14 +238,14 @@ def _read_profile(ctx: InputContext, profile_file: str) -> tuple | None:
         optional = [Column(name, LENGTH, required=False) for name in ("r", "z_left", "z_right")]
         table = read_table(profile_path, [Column("x", LENGTH), *optional], "ttbi.profile_file")
         x = table.columns["x"]
-        if x.size < 2 or np.any(np.diff(x) <= 0):
-            found = f"{x.size} row(s)" + (", not ascending" if x.size >= 2 else "")
-            ctx.problems.append(Problem(str(profile_path), "ttbi.profile_file", "positions x strictly ascending, at least two rows", found))
+        problem = positions_problem(x, profile_path, "ttbi.profile_file")
+        if problem is not None:
+            ctx.problems.append(problem)
         per_rail = "r" not in table.columns and {"z_left", "z_right"} <= set(table.columns)
         if "r" not in table.columns and not per_rail:
             raise InputError([Problem(str(profile_path), "ttbi.profile_file", "a column 'r [m]', or 'z_left [m]' and 'z_right [m]' (per rail; the vertical-plane model runs on their mean)", "neither")])
         r = 0.5 * (table.columns["z_left"] + table.columns["z_right"]) if per_rail else table.columns["r"]
-        if x.size >= 2 and np.all(np.diff(x) > 0):
+        if problem is None:
             sigma = file_sigma(x, r)
             ctx.record(
                 "ttbi.profile_file", profile_file, False,

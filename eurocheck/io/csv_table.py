@@ -246,3 +246,11 @@ def _column_values(rows: list[list[str]], numbers: list[int], index: int, factor
         if not math.isfinite(values[i]):
             return f"{excerpt(row[index].strip())} on line {number}, not finite" + (" after conversion to SI" if math.isfinite(value) else "")
     return values
+
+
+def positions_problem(x: np.ndarray, path: Path, key: str) -> Problem | None:
+    """The problem with a profile's positions x [m] (read from `path` for `key`), None when they
+    are strictly ascending over at least two rows (a profile needs a length to lie along)."""
+    if x.size >= 2 and np.all(np.diff(x) > 0.0):
+        return None
+    return Problem(str(path), key, "positions x strictly ascending, at least two rows", f"{x.size} row(s)" + (", not ascending" if x.size >= 2 else ""))

@@ -69,7 +69,7 @@ LEFT, RIGHT = 0, 1
 Z_LEFT, Z_RIGHT, Y_LEFT, Y_RIGHT = 0, 1, 2, 3
 
 
-#: callees of integrate3d (and of _wheel_contact, which the static state calls from Python): compiled
+#: callees of integrate3d and of contact_forces_at_rest (the static states' contact): compiled
 #: into their callers' cached code without the Python and C entry points nothing uses (each entry
 #: point costs compile time; eurocheck/solver/_modal_kernels.py measured about 0.5 s apiece)
 _callee = numba.njit(no_cpython_wrapper=True, no_cfunc_wrapper=True)
@@ -170,7 +170,7 @@ def _creep(i, k, s, r0, speed, n, n23, cg, sg, r_k, ydw, phid_w, psi_w, psid_w, 
     return f_x * factor, f_t * factor, m_sp
 
 
-@numba.njit(cache=True)
+@_callee
 def _wheel_contact(i, s, r0, speed, zw, yw, phi_w, ydw, phid_w, psi_w, psid_w, z_rail, y_rail, yd_rail,
                    e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature, out):  # fmt: skip
     """Forces of every contact point of wheel side i on its wheelset: out = (F_y, F_z, M_roll,
@@ -205,21 +205,19 @@ def _wheel_contact(i, s, r0, speed, zw, yw, phi_w, ydw, phid_w, psi_w, psid_w, z
 
 
 @numba.njit(cache=True)
-def steady_contact_forces(q, b0, r0, e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature, out):
-    """out[j] = the contact force on wheelset j's (y, z, roll, yaw) at rest in the track-following
-    frame (every velocity zero, rails undisplaced), q[j] its (y, z, roll, yaw) [m, rad]: the
-    steady states' Newton (states3d) evaluates every wheelset in one call, not one call per
-    wheelset and side from Python."""
+def contact_forces_at_rest(q, rails, speed, b0, r0, e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature, out):
+    """out[j, i] = (F_y, F_z, M_roll, M_yaw) of wheel side i (LEFT, RIGHT) on wheelset j at rest
+    (every velocity zero; the creep forces as at `speed` [m/s]), q[j] its (y, z, roll, yaw) [m,
+    rad], on the rails rails[j] (z left, z right, y left, y right [m]): the static and steady
+    states (states3d, track3d_start) evaluate every wheelset in one call from Python."""
     work = np.zeros(6)
     for j in range(q.shape[0]):
-        for a in range(4):
-            out[j, a] = 0.0
         for i in range(2):
             s = -b0[j] if i == LEFT else b0[j]
-            _wheel_contact(i, s, r0[j], 1.0, q[j, 1], q[j, 0], q[j, 2], 0.0, 0.0, q[j, 3], 0.0, 0.0, 0.0, 0.0,
+            _wheel_contact(i, s, r0[j], speed, q[j, 1], q[j, 0], q[j, 2], 0.0, 0.0, q[j, 3], 0.0, rails[j, Z_LEFT + i], rails[j, Y_LEFT + i], 0.0,
                            e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature, work)  # fmt: skip
             for a in range(4):
-                out[j, a] += work[a]
+                out[j, i, a] = work[a]
 
 
 @_callee

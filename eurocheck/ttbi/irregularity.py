@@ -264,8 +264,11 @@ def measured_taper(x_first: float, x_last: float) -> float:
 
 
 def placed_measured(x: np.ndarray, x_file: np.ndarray, r_file: np.ndarray) -> np.ndarray:
-    """A measured profile r_file at x_file [m] interpolated onto the grid x [m], zero outside the
-    file's range and tapered to zero over `measured_taper` at each end of the file [m]."""
+    """A measured profile r_file at x_file [m] (strictly ascending, at least two points: the
+    readers refuse other files) interpolated onto the grid x [m], zero outside the file's range
+    and tapered to zero over `measured_taper` at each end of the file [m]."""
+    if x_file.size < 2 or np.any(np.diff(x_file) <= 0.0):
+        raise ValueError("a measured profile needs strictly ascending positions, at least two")
     taper = measured_taper(x_file[0], x_file[-1])
     fade = smoothstep(np.minimum(x - x_file[0], x_file[-1] - x) / taper)
     return fade * np.interp(x, x_file, r_file, left=0.0, right=0.0)
@@ -279,8 +282,14 @@ def record_sigma(x: np.ndarray, r: np.ndarray, band: tuple[float, float] = D1_BA
     return band_sigma(x, r, band)
 
 
+def uniform_grid(x_file: np.ndarray, step: float = 0.05) -> np.ndarray:
+    """The uniform grid of `step` [m] over a measured file's range x_file [m], on which its
+    profiles are resampled (linearly) before their sigma is measured."""
+    return np.arange(x_file[0], x_file[-1] + 0.5 * step, step)
+
+
 def file_sigma(x_file: np.ndarray, r_file: np.ndarray, step: float = 0.05) -> float:
     """`record_sigma` of a measured profile (x_file ascending, not necessarily uniform [m])
-    resampled linearly on a uniform grid of `step` [m] over its own range [m]."""
-    x = np.arange(x_file[0], x_file[-1] + 0.5 * step, step)
+    resampled linearly on `uniform_grid` [m]."""
+    x = uniform_grid(x_file, step)
     return record_sigma(x, np.interp(x, x_file, r_file))

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from eurocheck.errors import InputError, Problem
-from eurocheck.io.csv_table import Column, read_table
+from eurocheck.io.csv_table import Column, positions_problem, read_table
 from eurocheck.ttbi.irregularity import (
     CONTACT_HALF_DISTANCE,
     D1_BAND,
@@ -40,6 +40,7 @@ from eurocheck.ttbi.irregularity import (
     random_phases,
     record_sigma,
     scaled_to_sigma,
+    uniform_grid,
     wave_grid,
 )
 from eurocheck.units import LENGTH
@@ -169,9 +170,10 @@ def read_rail_profiles(path: Path, key: str = "ttbi.profile_file", step: float =
     each component present (lateral ones zero where the file has none)."""
     table = read_table(path, RAIL_COLUMNS, key)
     x_measured = table.columns["x"]
-    if x_measured.size < 2 or np.any(np.diff(x_measured) <= 0.0):
-        raise InputError([Problem(str(path), key, "positions x strictly ascending, at least two rows", f"{x_measured.size} row(s), not ascending" if x_measured.size >= 2 else f"{x_measured.size} row(s)")])
-    x = np.arange(x_measured[0], x_measured[-1] + 0.5 * step, step)
+    problem = positions_problem(x_measured, path, key)
+    if problem is not None:
+        raise InputError([problem])
+    x = uniform_grid(x_measured, step)
     on_grid = {name: np.interp(x, x_measured, table.columns[name]) if name in table.columns else np.zeros_like(x) for name in ("z_left", "z_right", "y_left", "y_right")}
     lateral = "y_left" in table.columns
     if lateral != ("y_right" in table.columns):  # one rail alone gives neither alignment nor gauge

@@ -28,17 +28,34 @@ if TYPE_CHECKING:
 NEWTON_TOLERANCE = 1e-13
 
 
+def contacts_at_rest(vehicle: Vehicle3D, contact: ContactTables, Q: np.ndarray, wheelsets=slice(None), speed: float = 1.0, curvature: float = 0.0,
+                     rails: np.ndarray | None = None, creep: bool = True) -> np.ndarray:  # fmt: skip
+    """(n, 2, 4): (F_y, F_z, M_roll, M_yaw) of each wheel side (left, right) on the wheelsets
+    `wheelsets` at rest, Q (n, 4) their (y, z, roll, yaw) [m, rad] (`wheelset_values`): every
+    velocity zero, the creep forces as at `speed` [m/s] (none without `creep`), on `rails` (n, 4:
+    z left, z right, y left, y right [m]; None: level, undisplaced) [N, N m]. One compiled call
+    (_kernel3d.contact_forces_at_rest) for all of them."""
+    c = contact
+    k = (c.k11, c.k22, c.k23, c.k33) if creep else (np.zeros_like(c.k11),) * 4
+    Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=float)
+    out = np.zeros((Q.shape[0], 2, 4))
+    rails = np.zeros((Q.shape[0], 4)) if rails is None else np.ascontiguousarray(rails, dtype=float)
+    b0, r0 = np.ascontiguousarray(np.atleast_1d(vehicle.b0[wheelsets]), dtype=float), np.ascontiguousarray(np.atleast_1d(vehicle.r0[wheelsets]), dtype=float)
+    _kernel3d.contact_forces_at_rest(Q, rails, float(speed), b0, r0, c.e, c.gamma, c.radius, c.y0, c.dy, c.c_h, c.c_h ** (2 / 3),
+                                     *k, c.mu if creep else 0.0, curvature, out)  # fmt: skip
+    return out
+
+
+def wheelset_values(vehicle: Vehicle3D, u: np.ndarray) -> np.ndarray:
+    """(n_wheelsets, 4): each wheelset's (y, z, roll, yaw) in the state u, 0 where it lacks the freedom."""
+    dofs = vehicle.wheelset_dofs
+    return np.where(dofs >= 0, u[np.maximum(dofs, 0)], 0.0)
+
+
 def _wheelset_forces(contact: ContactTables, j: int, vehicle: Vehicle3D, z: float, phi: float) -> np.ndarray:
     """Contact force on the wheelset's (z, roll) and the two wheel loads at rest on level rails (no creep)."""
-    zero = np.zeros_like(contact.k11)
-    out, work = np.zeros(4), np.zeros(6)
-    for i, s in ((0, -vehicle.b0[j]), (1, vehicle.b0[j])):
-        _kernel3d._wheel_contact(i, s, vehicle.r0[j], 1.0, z, 0.0, phi, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-                                 contact.e, contact.gamma, contact.radius, contact.y0, contact.dy, contact.c_h, contact.c_h ** (2 / 3), zero, zero, zero, zero, 0.0, 0.0, work)  # fmt: skip
-        out[0] += work[1]
-        out[1] += work[2]
-        out[2 + i] = -work[1]
-    return out
+    sides = contacts_at_rest(vehicle, contact, np.array([[0.0, z, phi, 0.0]]), slice(j, j + 1), creep=False)[0]
+    return np.array([sides[0, 1] + sides[1, 1], sides[0, 2] + sides[1, 2], -sides[0, 1], -sides[1, 1]])
 
 
 def _first_guess(contact: ContactTables, load: float) -> float:
@@ -99,15 +116,10 @@ def _steady_contacts(vehicle: Vehicle3D, contact: ContactTables, curvature: floa
     track-following frame (every velocity zero, rails undisplaced), Q (n_wheelsets, 4) their DOF
     values: the creepages are then those of the geometry alone (kernel docstring), whatever the
     speed."""
-    c = contact
-    c_h23 = c.c_h ** (2 / 3)
-    b0, r0 = np.ascontiguousarray(vehicle.b0, dtype=float), np.ascontiguousarray(vehicle.r0, dtype=float)
 
     def forces(Q: np.ndarray) -> np.ndarray:
-        out = np.zeros((Q.shape[0], 4))
-        _kernel3d.steady_contact_forces(np.ascontiguousarray(Q, dtype=float), b0, r0, c.e, c.gamma, c.radius, c.y0, c.dy, c.c_h, c_h23,
-                                        c.k11, c.k22, c.k23, c.k33, c.mu, curvature, out)  # fmt: skip
-        return out
+        sides = contacts_at_rest(vehicle, contact, Q, curvature=curvature)
+        return sides[:, 0] + sides[:, 1]
 
     return forces
 
@@ -143,16 +155,17 @@ def wheelset_newton(vehicle: Vehicle3D, loads: np.ndarray, u: np.ndarray, wheels
     u = np.array(u, dtype=float)
     small = NEWTON_RESIDUAL * max(float(np.linalg.norm(loads)), 1.0)
     wheelset, freedom = np.nonzero(dofs >= 0)  # every wheelset DOF, wheelset by wheelset
+    targets = dofs[wheelset, freedom]
     # the Jacobian's entries d F_j[b] / d q_j[a]: wheelset j, column a, row b over the DOFs present
     entry = np.array([(j, a, b) for j in range(dofs.shape[0]) for a in np.flatnonzero(dofs[j] >= 0) for b in np.flatnonzero(dofs[j] >= 0)], dtype=np.int64).reshape(-1, 3)
     entry_rows, entry_cols = dofs[entry[:, 0], entry[:, 2]], dofs[entry[:, 0], entry[:, 1]]
 
     def values(x):
-        return np.where(dofs >= 0, x[np.maximum(dofs, 0)], 0.0)
+        return wheelset_values(vehicle, x)
 
     def residual(x):
         r = loads - K @ x
-        r[dofs[wheelset, freedom]] += wheelset_forces(values(x))[wheelset, freedom]
+        np.add.at(r, targets, wheelset_forces(values(x))[wheelset, freedom])  # (add.at: a DOF two wheelsets shared would take both)
         return r
 
     r = residual(u)

@@ -17,10 +17,9 @@ import dataclasses
 
 import numpy as np
 
-from eurocheck.ttbi import _kernel3d
 from eurocheck.ttbi._track_kernel3d import R_Y_LEFT, R_Z_LEFT
 from eurocheck.ttbi.errors3d import TTBI3DError
-from eurocheck.ttbi.states3d import static_state_3d, steady_curving_state, wheelset_newton
+from eurocheck.ttbi.states3d import contacts_at_rest, static_state_3d, steady_curving_state, wheelset_newton, wheelset_values
 from eurocheck.ttbi.track3d import Track3D, Track3DError, rail_at, static_track_3d
 
 
@@ -28,31 +27,8 @@ def wheel_forces_at_rest(vehicle, contact, u: np.ndarray, speed: float, curvatur
     """Q (down) and Y (right) per wheel in the state u with every velocity zero, the creep forces
     at `speed` (as the kernel evaluates them) [N]; on the rails' displacements `rails` (n_ws, 4:
     z left, z right, y left, y right at each wheelset [m]), None: level, undisplaced rails."""
-    Q, Y = np.zeros(2 * vehicle.b0.size), np.zeros(2 * vehicle.b0.size)
-    for j in range(vehicle.b0.size):
-        q = _wheelset_values(vehicle, j, u)
-        for i in range(2):
-            out = _side_contact(vehicle, contact, j, i, q, None if rails is None else rails[j], speed, curvature)
-            Q[2 * j + i], Y[2 * j + i] = -out[1], -out[0]
-    return Q, Y
-
-
-def _wheelset_values(vehicle, j: int, u: np.ndarray) -> np.ndarray:
-    """(y, z, roll, yaw) of wheelset j in u, 0 where it lacks the freedom."""
-    row = vehicle.wheelset_dofs[j]
-    return np.where(row >= 0, u[np.maximum(row, 0)], 0.0)
-
-
-def _side_contact(vehicle, contact, j: int, i: int, q: np.ndarray, rails_j: np.ndarray | None, speed: float, curvature: float) -> np.ndarray:
-    """The kernel's contact of wheel side i of wheelset j at rest (q: its y, z, roll, yaw) on the
-    rails rails_j (z left, z right, y left, y right; None level): (F_y, F_z, M_roll, M_yaw) on the wheelset."""
-    c = contact
-    z_rail, y_rail = (0.0, 0.0) if rails_j is None else (float(rails_j[i]), float(rails_j[2 + i]))
-    s = vehicle.b0[j] if i == 1 else -vehicle.b0[j]
-    work = np.zeros(6)
-    _kernel3d._wheel_contact(i, s, vehicle.r0[j], float(speed), float(q[1]), float(q[0]), float(q[2]), 0.0, 0.0, float(q[3]), 0.0, z_rail, y_rail, 0.0,
-                             c.e, c.gamma, c.radius, c.y0, c.dy, c.c_h, c.c_h ** (2 / 3), c.k11, c.k22, c.k23, c.k33, c.mu, curvature, work)  # fmt: skip
-    return work[:4].copy()
+    sides = contacts_at_rest(vehicle, contact, wheelset_values(vehicle, u), speed=speed, curvature=curvature, rails=rails)
+    return -sides[:, :, 1].reshape(-1), -sides[:, :, 0].reshape(-1)
 
 
 def _rails_at_wheelsets(track: Track3D, w: np.ndarray, theta: np.ndarray, wheel_x: np.ndarray) -> np.ndarray:
@@ -66,7 +42,8 @@ def _steady_on_rails(vehicle, contact, loads: np.ndarray, u: np.ndarray, rails: 
     states3d.wheelset_newton (the scheme of steady_curving_state, on displaced rails)."""
 
     def wheelset_forces(Q):
-        return np.array([sum(_side_contact(vehicle, contact, j, i, q, rails[j], speed, curvature) for i in range(2)) for j, q in enumerate(Q)])
+        sides = contacts_at_rest(vehicle, contact, Q, speed=speed, curvature=curvature, rails=rails)
+        return sides[:, 0] + sides[:, 1]
 
     try:
         return wheelset_newton(vehicle, loads, u, wheelset_forces, iterations, tolerance, "no steady state of the vehicle on the deflected track found")
