@@ -30,6 +30,8 @@ import math
 import numba
 import numpy as np
 
+from eurocheck.callee import callee
+
 #: Samples per block of the per-point bound sum_m |phi_m| max_block |q_m^(k)|.
 BLOCK = 16
 #: Safeguarded Newton iterations per crest, and their stopping step (fraction of a sample step):
@@ -262,7 +264,7 @@ def _superpose(phi_p, modal, values, lo, hi):
                 values[n] += w * modal[m, n]
 
 
-@_callee
+@callee
 def _exact(order, phi_p, state, n, s, limit, e_lo, e_hi, event_break, event_axle, event_lag, event_tau, loads, dt, powers, unit_p, unit_w, za, zc, back):
     """Derivatives order, order + 1, order + 2 of the response at t_n + s, 0 <= s <= dt, exactly:
     the state of sample n propagated by s, plus the events e_lo ... e_hi - 1 (those first felt at
@@ -304,7 +306,7 @@ def _exact(order, phi_p, state, n, s, limit, e_lo, e_hi, event_break, event_axle
     return y0, y1, y2
 
 
-@_callee
+@callee
 def _crest(order, phi_p, state, n, a, c, ya, ga, yc, gc, guess, e_lo, e_hi, event_break, event_axle, event_lag, event_tau, loads, dt, powers, unit_p, unit_w, za, zc, back, best, when, t0):
     """Largest |y| on [a, c] within sample interval n: the ends, and where y' (ga at a, gc at c)
     changes sign, the crest by safeguarded Newton on y' from `guess` (where inside (a, c); else
@@ -571,7 +573,7 @@ def _one_speed(v, breakpoints, offsets, loads, event_break, event_axle, jumps, k
     return False
 
 
-@_callee
+@callee
 def _tail_open(phi, state, powers, dmax, amax):
     """Whether `tail_bound` of some point's displacement or acceleration exceeds its maximum so far."""
     for p in range(phi.shape[0]):

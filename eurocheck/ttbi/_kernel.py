@@ -20,6 +20,8 @@ import math
 import numba
 import numpy as np
 
+from eurocheck.callee import callable_callee, callee
+
 PSI = 0.5
 PHI = 0.5
 #: Modal coordinates below this are set to zero [m kg^0.5, m kg^0.5/s]: far below any response
@@ -27,7 +29,7 @@ PHI = 0.5
 NEGLIGIBLE = 1e-200
 
 
-@numba.njit(cache=True)
+@callee
 def _shape(xb, coefficients, x, piece, out, out_d1, out_d2, derivatives):
     """Shapes (and with `derivatives` their first two x-derivatives) at x on piece `piece` (found
     by the caller); coefficients (n_pieces, 4, n_modes): each power's modes contiguous (SIMD)."""
@@ -41,7 +43,7 @@ def _shape(xb, coefficients, x, piece, out, out_d1, out_d2, derivatives):
             out_d2[m] = 2.0 * c2[m] + 6.0 * xi * c3[m]
 
 
-@numba.njit(cache=True)
+@callee
 def _dot(a, b):
     """sum a[i] b[i] with four partial sums (a shorter dependency chain than one running sum)."""
     s0 = s1 = s2 = s3 = 0.0
@@ -59,7 +61,7 @@ def _dot(a, b):
     return (s0 + s1) + (s2 + s3)
 
 
-@numba.njit(cache=True)
+@callable_callee
 def _profile(r, r1, r2, x0, dx, x):
     """Irregularity and its derivatives, linear between samples (zero outside the profile)."""
     s = (x - x0) / dx
@@ -70,7 +72,7 @@ def _profile(r, r1, r2, x0, dx, x):
     return r[i] + f * (r[i + 1] - r[i]), r1[i] + f * (r1[i + 1] - r1[i]), r2[i] + f * (r2[i + 1] - r2[i])
 
 
-@numba.njit(cache=True)
+@callable_callee
 def suspension_forces(u, ud, gravity, s_up_b, s_up_p, s_up_lev, s_lo_b, s_lo_p, s_lo_lev, s_k, s_c, force_v):
     """Gravity plus every suspension's force on the vehicle DOFs (upper point compression positive)."""
     for i in range(force_v.size):
@@ -93,7 +95,7 @@ def suspension_forces(u, ud, gravity, s_up_b, s_up_p, s_up_lev, s_lo_b, s_lo_p, 
             force_v[s_lo_p[s]] += f * s_lo_lev[s]
 
 
-@numba.njit(cache=True)
+@callable_callee
 def zhai_step(x, v, a, a_prev, dt, first):
     """One step of Zhai's scheme for every DOF of (x, v) with accelerations a (now) and a_prev."""
     psi = 0.0 if first else PSI
@@ -113,7 +115,7 @@ def allocate_samples(n_steps, out_every, n_wheels, n_points, n_pivots):
     return np.zeros(n_out), np.zeros((n_wheels, n_out)), *deck, np.zeros((n_pivots, n_out)), np.zeros(n_wheels, dtype=np.int64)
 
 
-@numba.njit(cache=True)
+@callable_callee
 def record_sample(k, t, contact, point_phi, q, qdd, udd, pivot_b, pivot_p, pivot_lev, t_out, f_out, d_out, a_out, c_out):
     """Store sample k: contact forces, the deck at the points (modal superposition), the carbody
     acceleration at the pivots."""
@@ -172,7 +174,7 @@ def modal_propagator(omega, zeta, dt):
     )
 
 
-@numba.njit(cache=True)
+@callable_callee
 def midstep_load(modal, modal_prev, modal_mid, first):
     """The modal load at the step's midpoint into modal_mid: 1.5 f - 0.5 f- (module docstring), f
     itself at the first step; modal_prev takes f for the next step."""
@@ -181,7 +183,7 @@ def midstep_load(modal, modal_prev, modal_mid, first):
         modal_prev[m] = modal[m]
 
 
-@numba.njit(cache=True)
+@callable_callee
 def modal_step(q, qd, f0, f1, propagator):
     """Advance every mode over one step under the force going linearly from f0 to f1."""
     a11, a12, a21, a22, g0, g1, h0, h1 = propagator[0], propagator[1], propagator[2], propagator[3], propagator[4], propagator[5], propagator[6], propagator[7]
@@ -194,7 +196,7 @@ def modal_step(q, qd, f0, f1, propagator):
         qd[m] = qd_new if abs(qd_new) > NEGLIGIBLE else 0.0
 
 
-@numba.njit(cache=True)
+@callee
 def _wheels_on_deck(front, wheel_offset, deck_length, xb, coefficients, piece, on, wheel_phi, wheel_phi1, wheel_phi2, derivatives):
     """Which wheels stand on the deck at this front position, and the shapes under them (their
     x-derivatives too with `derivatives`)."""
@@ -207,7 +209,7 @@ def _wheels_on_deck(front, wheel_offset, deck_length, xb, coefficients, piece, o
             _shape(xb, coefficients, x, piece[w], wheel_phi[w], wheel_phi1[w], wheel_phi2[w], derivatives)
 
 
-@numba.njit(cache=True)
+@callee
 def _modal_load(forces, on, wheel_phi, out):
     """out = sum over the wheels on the deck of force * phi(wheel)."""
     for m in range(out.size):
@@ -219,7 +221,7 @@ def _modal_load(forces, on, wheel_phi, out):
                 out[m] += f * wheel_phi[w, m]
 
 
-@numba.njit(cache=True)
+@callee
 def _solve_added_mass(rhs, on, wheel_mass, wheel_phi, rows, gram, y, qdd):
     """qdd = (I + sum m_w phi_w phi_w^T)^-1 rhs over the wheels on the deck, by the Woodbury
     identity with B = sqrt(m_w) phi_w: qdd = rhs - B^T (I + B B^T)^-1 B rhs (Cholesky of the

@@ -62,6 +62,7 @@ import math
 import numba
 import numpy as np
 
+from eurocheck.callee import callee
 from eurocheck.ttbi._kernel import _dot, _shape, modal_step, zhai_step
 
 LEFT, RIGHT = 0, 1
@@ -69,13 +70,7 @@ LEFT, RIGHT = 0, 1
 Z_LEFT, Z_RIGHT, Y_LEFT, Y_RIGHT = 0, 1, 2, 3
 
 
-#: callees of integrate3d and of contact_forces_at_rest (the static states' contact): compiled
-#: into their callers' cached code without the Python and C entry points nothing uses (each entry
-#: point costs compile time; eurocheck/solver/_modal_kernels.py measured about 0.5 s apiece)
-_callee = numba.njit(no_cpython_wrapper=True, no_cfunc_wrapper=True)
-
-
-@_callee
+@callee
 def _csr_force(indptr, indices, data, x, out):
     """out -= A x for A in CSR form (the suspension's K u or C u')."""
     for i in range(indptr.size - 1):
@@ -85,7 +80,7 @@ def _csr_force(indptr, indices, data, x, out):
         out[i] -= total
 
 
-@_callee
+@callee
 def _locate(y0, dy, n, y):
     """Node i and fraction t of y on the uniform grid y0 + dy i (n nodes); t outside [0, 1] beyond
     the ends, so that `_lerp` extrapolates linearly (a flange keeps rising)."""
@@ -94,12 +89,12 @@ def _locate(y0, dy, n, y):
     return i, f - i
 
 
-@_callee
+@callee
 def _lerp(values, i, t):
     return values[i] + t * (values[i + 1] - values[i])
 
 
-@_callee
+@callee
 def _rails_at(irr, x0, dx, x, out):
     """The four irregularities at x, linear between samples, zero off the grid."""
     f = (x - x0) / dx
@@ -109,7 +104,7 @@ def _rails_at(irr, x0, dx, x, out):
         out[row] = _lerp(irr[row], i, f - i) if inside else 0.0
 
 
-@_callee
+@callee
 def _saturation(t_lin, mu_n):
     """Shen-Hedrick-Elkins (1983) factor on the linear creep force's magnitude t_lin [N]."""
     if mu_n <= 0.0:
@@ -122,12 +117,12 @@ def _saturation(t_lin, mu_n):
     return 1.0 / eps
 
 
-@_callee
+@callee
 def _value(u, dof):
     return u[dof] if dof >= 0 else 0.0
 
 
-@_callee
+@callee
 def _shapes_at(x, on, lateral, xb, coefficients, piece, phi, scratch):
     """The four rail shapes (vertical left, right; lateral left, right) at x (the lateral ones
     where `lateral`); the piece index moves forward only (the wheels do)."""
@@ -139,7 +134,7 @@ def _shapes_at(x, on, lateral, xb, coefficients, piece, phi, scratch):
     return piece
 
 
-@_callee
+@callee
 def _modal_load(Q, Y, on, phi, lateral, out):
     """sum over the wheels on the deck of Q phi_vertical(rail) + Y phi_lateral(rail)."""
     for m in range(out.size):
@@ -155,7 +150,7 @@ def _modal_load(Q, Y, on, phi, lateral, out):
                         out[m] += y_w * phi[j, 2 + i, m]
 
 
-@_callee
+@callee
 def _creep(i, k, s, r0, speed, n, n23, cg, sg, r_k, ydw, phid_w, psi_w, psid_w, yd_rail, k11, k22, k23, k33, mu, curvature):
     """Saturated creep forces (F_x, F_t) and spin moment M_sp of point k of wheel side i (module docstring)."""
     # the curve terms are separate subtractions: with curvature 0 they subtract an exact zero,
@@ -170,7 +165,7 @@ def _creep(i, k, s, r0, speed, n, n23, cg, sg, r_k, ydw, phid_w, psi_w, psid_w, 
     return f_x * factor, f_t * factor, m_sp
 
 
-@_callee
+@callee
 def _wheel_contact(i, s, r0, speed, zw, yw, phi_w, ydw, phid_w, psi_w, psid_w, z_rail, y_rail, yd_rail,
                    e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature, out):  # fmt: skip
     """Forces of every contact point of wheel side i on its wheelset: out = (F_y, F_z, M_roll,
@@ -220,7 +215,7 @@ def contact_forces_at_rest(q, rails, speed, b0, r0, e, gamma, radius, y0, dy, c_
                 out[j, i, a] = work[a]
 
 
-@_callee
+@callee
 def _take_wheel_forces(work, w, dof_z, dof_y, dof_roll, dof_yaw, Y, Q, flange, touching, force_v):
     """Wheel w's contact (`work` of _wheel_contact): its Y, Q, flange and touching flags, and its
     forces on its wheelset's DOFs (a DOF index below 0: that freedom is absent)."""
@@ -234,7 +229,7 @@ def _take_wheel_forces(work, w, dof_z, dof_y, dof_roll, dof_yaw, Y, Q, flange, t
         force_v[dof_yaw] += work[3]
 
 
-@_callee
+@callee
 def _contact_forces(front, speed, lateral, q, qd, u, ud, force_v, ws_offset, ws_dof, b0, r0,
                     on, phi, irr, irr_x0, irr_dx,
                     e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature,
@@ -263,7 +258,7 @@ def _contact_forces(front, speed, lateral, q, qd, u, ud, force_v, ws_offset, ws_
         offset[j] = yw - centre
 
 
-@_callee
+@callee
 def _positions(front, ws_offset, deck_length, lateral, xb, coefficients, piece, on, phi, scratch):
     """Which wheelsets stand on the deck at this front position, and the rail shapes under them."""
     for j in range(ws_offset.size):
@@ -272,7 +267,7 @@ def _positions(front, ws_offset, deck_length, lateral, xb, coefficients, piece, 
         piece[j] = _shapes_at(x, on[j], lateral, xb, coefficients, piece[j], phi[j], scratch)
 
 
-@_callee
+@callee
 def _channels(udd, dofs, coefficients, out, k):
     """Carbody accelerations: channel c is sum_t coefficients[c, t] udd[dofs[c, t]] (dofs -1 = unused)."""
     for c in range(dofs.shape[0]):
@@ -283,7 +278,7 @@ def _channels(udd, dofs, coefficients, out, k):
         out[c, k] = total
 
 
-@_callee
+@callee
 def _deck_points(point_phi, q, qdd, d_out, a_out, k):
     """Deck displacement and acceleration at the points (modal superposition), sample k."""
     for p in range(point_phi.shape[0]):

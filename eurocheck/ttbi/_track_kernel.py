@@ -16,10 +16,11 @@ import math
 import numba
 import numpy as np
 
+from eurocheck.callee import callable_callee, callee
 from eurocheck.ttbi._kernel import _profile, midstep_load, modal_step, record_sample, suspension_forces, zhai_step
 
 
-@numba.njit(cache=True)
+@callee
 def hermite(xi, h):
     """Cubic Hermite shape functions at xi in [0, 1] of an element of length h: weights of
     (w_i, theta_i, w_i+1, theta_i+1)."""
@@ -28,7 +29,7 @@ def hermite(xi, h):
     return 1 - 3 * x2 + 2 * x3, h * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, h * (x3 - x2)
 
 
-@numba.njit(cache=True)
+@callee
 def _scaled_rhs(z, moments, h, EI, reciprocal, work):
     """work_j = r_j rhs_j, the right-hand side of A theta = (h/EI) M - (6/h) d (see `beam_forces`)
     scaled as the forward elimination takes it: no recurrence, so the loop vectorises."""
@@ -42,7 +43,7 @@ def _scaled_rhs(z, moments, h, EI, reciprocal, work):
     work[n - 1] = (moments[n - 1] * lever - scale * (z[n - 2] - z[n - 1])) * reciprocal[n - 1]
 
 
-@numba.njit(cache=True)
+@callee
 def _nodal_bending(z, theta, h, EI, force):
     """force_j -= (EI/h^3)(K_ww w + K_wt theta)_j of the Hermite chain with rotations theta."""
     n = z.size
@@ -57,7 +58,7 @@ def _nodal_bending(z, theta, h, EI, force):
     force[last] -= c * (12.0 * (z[last] - z[last - 1]) - six_h * (theta[last - 1] + theta[last]))
 
 
-@numba.njit(cache=True)
+@callable_callee
 def beam_forces(z, h, EI, reciprocal, upper, moments, theta, work, force):
     """Bending forces of a chain of cubic Hermite beam elements between the nodes (deflections z),
     its rotations condensed statically (massless): A theta = (h/EI) M - (6/h) d with A =
@@ -78,7 +79,7 @@ def beam_forces(z, h, EI, reciprocal, upper, moments, theta, work, force):
     _nodal_bending(z, theta, h, EI, force)
 
 
-@numba.njit(cache=True)
+@callable_callee
 def two_beam_forces(
     z_a, z_b, h, EI_a, EI_b, reciprocal, upper, moments_a, moments_b, theta_a, theta_b, work_a, work_b, force_a, force_b
 ):

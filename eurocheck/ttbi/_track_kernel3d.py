@@ -37,8 +37,9 @@ import math
 import numba
 import numpy as np
 
+from eurocheck.callee import callee
 from eurocheck.ttbi._kernel import _dot, midstep_load, modal_step, zhai_step
-from eurocheck.ttbi._kernel3d import RIGHT, Y_LEFT, Z_LEFT, _callee, _channels, _csr_force, _deck_points, _rails_at, _take_wheel_forces, _value, _wheel_contact
+from eurocheck.ttbi._kernel3d import RIGHT, Y_LEFT, Z_LEFT, _channels, _csr_force, _deck_points, _rails_at, _take_wheel_forces, _value, _wheel_contact
 from eurocheck.ttbi._track_kernel import beam_forces, hermite, two_beam_forces
 
 R_Z_LEFT, R_Z_RIGHT, R_Y_LEFT, R_Y_RIGHT = 0, 1, 2, 3
@@ -47,7 +48,7 @@ SLEEPER_LEFT, SLEEPER_RIGHT, BALLAST_LEFT, BALLAST_RIGHT, SLEEPER_LATERAL = 4, 5
 SLAB_ROWS, BALLASTED_ROWS = 5, 9
 
 
-@_callee
+@callee
 def _deck_bases(q, qd, node_phi, first, lateral, ballasted, rigid_ballast, base, base_rate, w, wd, n):
     """The deck under the rails at the deck nodes first .. first + n_on - 1 (base (4, n)); the
     slab's deck nodes set to the mean of the two rails' vertical displacements, or the ballast
@@ -67,7 +68,7 @@ def _deck_bases(q, qd, node_phi, first, lateral, ballasted, rigid_ballast, base,
                 wd[(BALLAST_LEFT + i) * n + j] = base_rate[i, j]
 
 
-@_callee
+@callee
 def _deposit(v, load, h1, h2, h3, h4, force_r, moments):
     """A load on the element from node v to v + 1 as its work-equivalent nodal forces and moments."""
     force_r[v] += h1 * load
@@ -76,7 +77,7 @@ def _deposit(v, load, h1, h2, h3, h4, force_r, moments):
     moments[v + 1] += h4 * load
 
 
-@_callee
+@callee
 def _rail_contact(front, speed, u, ud, force_v, ws_offset, ws_dof, b0, r0, irr, irr_x0, irr_dx,
                   e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature,
                   x0, spacing, n, w, wd, theta, force_r, moments, Q, Y, offset, flange, touching, work, rail):  # fmt: skip
@@ -109,7 +110,7 @@ def _rail_contact(front, speed, u, ud, force_v, ws_offset, ws_dof, b0, r0, irr, 
         offset[j] = yw - centre
 
 
-@_callee
+@callee
 def _slab_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, k_v, c_v, k_l, c_l, k_s, c_s, n, modal):
     """Ballastless: fastener forces on the rails and, off the deck, on the slab (and the subgrade
     under it); on the deck the fasteners' forces are the modal load (modal, zeroed here)."""
@@ -139,7 +140,7 @@ def _slab_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, 
             force_r[slab] -= k_s[j] * w[slab] + c_s[j] * wd[slab]
 
 
-@_callee
+@callee
 def _ballasted_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, k_v, c_v, k_l, c_l,
                         k_b, c_b, k_s, c_s, k_bl, c_bl, rigid_ballast, n, modal):  # fmt: skip
     """Ballasted: the fastener, ballast and sub-ballast forces under each rail seat and the
