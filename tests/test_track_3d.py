@@ -17,7 +17,8 @@ from eurocheck.ttbi.model3d import WheelRailSpec, setup_3d
 from eurocheck.ttbi.outcome3d import crossing_maxima_3d
 from eurocheck.ttbi.simulate import crossing, hertz_constant
 from eurocheck.ttbi.track import RAIL_60E1_LATERAL_I, ballasted_zhai, ballastless_d51
-from eurocheck.ttbi.track3d import static_track_3d, track_3d
+from eurocheck.ttbi import track3d_start
+from eurocheck.ttbi.track3d import Track3DError, static_track_3d, track_3d
 from test_curving_3d import CANT, no_bridge, power_car, unbalanced  # noqa: F401 (power_car: the HSLM-A1 power car fixture)
 
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "d51-slab-25m-ttbi" / "bridge.toml"
@@ -225,6 +226,37 @@ def test_steady_curving_on_the_two_rail_track_balances_the_unbalanced_centrifuga
     assert np.abs(first[result.time < 0.1] - steady[result.time < 0.1]).max() < early_error * abs(steady[0])
     later = (result.time >= 0.1) & (result.time <= 0.45)
     assert np.abs(first[later] - steady[later]).max() < 0.015 * abs(steady[0])
+
+
+def test_curving_start_where_newton_fails_on_the_deflected_rails_is_found_by_continuation(power_car, monkeypatch):
+    """Where Newton finds no steady state on the deflected rails from the re-seated vehicle (the
+    full HSLM-A3 on the slab track, 5000 m curve, 100 mm cant, 300 km/h: "no step along Newton's
+    direction lowers the residual"; a crossing there takes minutes, so the failure is forced here),
+    the start moves the rails there by continuation from the level rails' steady state: the
+    HSLM-A1 power car of the test above, its first Newton on the deflected rails made to fail,
+    starts with every wheel's lateral and vertical force within 1e-6 N of the start found
+    directly (measured 1.4e-9 N lateral, 1.6e-8 N vertical, of 19 kN: a fixed point of the same
+    equations, which the two routes reach within their tolerances)."""
+    car, vehicle, contact, b0 = power_car
+    speed, curve = 190 / 3.6, Curve(2000.0, CANT)
+
+    def start():
+        run = crossing3d(no_bridge(), vehicle, contact, speed, [0.5], approach=10.0, duration=1e-3, curve=curve, track=ballastless_d51())
+        return run.Y[:, 0], run.Q[:, 0]
+
+    direct = start()
+    newton, calls = track3d_start._steady_on_rails, []
+
+    def first_fails(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 1:
+            raise Track3DError("forced: no step along Newton's direction lowers the residual")
+        return newton(*args, **kwargs)
+
+    monkeypatch.setattr(track3d_start, "_steady_on_rails", first_fails)
+    continued = start()
+    assert len(calls) > 2  # the continuation took steps
+    assert np.abs(continued[0] - direct[0]).max() < 1e-6 and np.abs(continued[1] - direct[1]).max() < 1e-6
 
 
 def test_a_run_longer_than_the_route_stays_on_the_rails(power_car):

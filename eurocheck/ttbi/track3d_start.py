@@ -8,7 +8,8 @@ the dampers' forces in the train's frame; the kernel starts every node at -V dw/
 with its rails (bounce by the mean of its two rails' deflections, roll by their difference over
 2 b0, sway by the mean lateral deflection, the treads' approach kept where the rails spread) and
 the vehicle re-seated on them (static_state_3d, or in a curve steady_curving_state and a Newton
-on the deflected rails themselves), repeated until the rails no longer move.
+on the deflected rails themselves, or a continuation to them where Newton alone finds no state),
+repeated until the rails no longer move.
 """
 
 from __future__ import annotations
@@ -99,7 +100,7 @@ def start_on_track(vehicle, contact, track: Track3D, wheel_x: np.ndarray, loads:
         shift = new_shift
         if converged or not reseat:
             if reseat and curvature != 0.0:
-                return _curving_on_track(vehicle, contact, track, wheel_x, loads, v + shift, w, theta, speed, curvature, moving)
+                return _curving_on_track(vehicle, contact, track, wheel_x, loads, v + shift, w, theta, speed, curvature, moving, np.array(u, dtype=float))
             return v + shift, w, theta
         shifted = loads - K @ shift
         if curvature == 0.0:
@@ -109,18 +110,42 @@ def start_on_track(vehicle, contact, track: Track3D, wheel_x: np.ndarray, loads:
     raise Track3DError("no static state of the vehicle on the deflected track found")
 
 
-def _curving_on_track(vehicle, contact, track: Track3D, wheel_x, loads, u, w, theta, speed, curvature, moving, iterations=40, tolerance=1e-10):
+def _curving_on_track(vehicle, contact, track: Track3D, wheel_x, loads, u, w, theta, speed, curvature, moving, level_state, iterations=40, tolerance=1e-10):
     """In a curve: the start of `start_on_track` polished on the deflected rails themselves (the
     two rails spread apart under the curving forces, which moving the wheelset cannot follow on
     both): Newton on the vehicle on the rails of the last track solve (`_steady_on_rails`), the
     track again under the new wheel forces, until the rails move by less than `tolerance` [m]
     (each pass shrinks the move by about 2.3 on the ballasted track, whose sleepers sway: some 15
-    passes there)."""
+    passes there). Where Newton finds no state on the new rails from the re-seated vehicle (the
+    full HSLM-A3 on the slab track in a 5000 m curve with 100 mm cant at 300 km/h), the rails are moved there by continuation from the last rails
+    on which it did (`_continued_on_rails`), the first of them the level rails of `level_state`."""
+    solved = (np.zeros((wheel_x.size, 4)), level_state)
     for _ in range(iterations):
         rails = _rails_at_wheelsets(track, w, theta, wheel_x)
-        u = _steady_on_rails(vehicle, contact, loads, u, rails, speed, curvature)
+        try:
+            u = _steady_on_rails(vehicle, contact, loads, u, rails, speed, curvature)
+        except Track3DError:
+            u = _continued_on_rails(vehicle, contact, loads, *solved, rails, speed, curvature)
+        solved = (rails, u)
         Q, Y = wheel_forces_at_rest(vehicle, contact, u, speed, curvature, rails)
         w, theta = static_track_3d(track, wheel_x, Q, Y, speed if moving else 0.0)
         if np.max(np.abs(_rails_at_wheelsets(track, w, theta, wheel_x) - rails)) < tolerance:
             return u, w, theta
     raise Track3DError("no steady curving state of the vehicle on the deflected track found")
+
+
+def _continued_on_rails(vehicle, contact, loads, rails_from, u_from, rails_to, speed, curvature):
+    """`_steady_on_rails` on rails_to by continuation from u_from, the state on rails_from: the
+    rails moved by the fraction t from 0 to 1, each Newton from the last solution; the step in t
+    grows after a success and halves after a failure, down to 1/256."""
+    u, t, step = u_from, 0.0, 0.25
+    while t < 1.0:
+        trial = min(1.0, t + step)
+        try:
+            u = _steady_on_rails(vehicle, contact, loads, u, rails_from + trial * (rails_to - rails_from), speed, curvature)
+            t, step = trial, 1.5 * step
+        except (Track3DError, np.linalg.LinAlgError):
+            step *= 0.5
+            if step < 1.0 / 256.0:
+                raise Track3DError(f"no steady state of the vehicle on the deflected track found: the continuation from the last rails solved stalled at {100 * t:.0f} % of the way") from None
+    return u
