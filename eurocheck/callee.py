@@ -3,11 +3,20 @@
 numba counts references to every array a compiled function receives: it increments the count of
 each array argument on entry and decrements it on return, with atomic instructions, and its
 pruning pass leaves them in functions with loops and branches. A helper that takes a dozen arrays
-and runs for every wheel at every step pays for these more than for its arithmetic: in the 3D
-crossing the counting took half the CPU time (`benchmarks/ttbi_one_path.py`, before and after).
-A helper that allocates no array needs no counting: `_nrt=False` compiles it without numba's
-runtime, and numba refuses to compile such a function if it allocates (a typing error at its
-first compilation, never a wrong result). The caller keeps every array alive for the call.
+and runs for every wheel at every step pays for these more than for some of its arithmetic: in
+`benchmarks/ttbi_one_path.py`'s crossing through the 3D kernel on rigid rails (46 wheelsets, a
+vertical-plane train) they took 35 % of the CPU time (1.77 -> 1.15 s, the same bits).
+
+`_nrt=False` compiles a helper without numba's runtime, so without that counting. It is a
+private numba option (numba uses it for its own sort and string helpers); tests/test_callee.py
+checks that it still takes effect. Two rules make it safe, because the caller keeps every array
+alive for the call: such a helper allocates no array (numba refuses to compile one that does: a
+typing error at its first compilation) and returns no array, not even an argument (numba would
+compile that, and the caller's counts would go wrong). Every helper here returns scalars.
+
+numba's cache checks a cached kernel against its own file only: after editing a helper in
+another file (this one included), delete the __pycache__ folders' numba files (*.nbi, *.nbc) or
+the kernels that call it keep the old code.
 """
 
 from __future__ import annotations

@@ -232,11 +232,13 @@ def test_curving_start_where_newton_fails_on_the_deflected_rails_is_found_by_con
     """Where Newton finds no steady state on the deflected rails from the re-seated vehicle (the
     full HSLM-A3 on the slab track, 5000 m curve, 100 mm cant, 300 km/h: "no step along Newton's
     direction lowers the residual"; a crossing there takes minutes, so the failure is forced here),
-    the start moves the rails there by continuation from the level rails' steady state: the
-    HSLM-A1 power car of the test above, its first Newton on the deflected rails made to fail,
-    starts with every wheel's lateral and vertical force within 1e-6 N of the start found
-    directly (measured 1.4e-9 N lateral, 1.6e-8 N vertical, of 19 kN: a fixed point of the same
-    equations, which the two routes reach within their tolerances)."""
+    the start moves the rails there by continuation from the last rails solved, the level rails'
+    steady state first. The HSLM-A1 power car of the test above with every direct Newton on the
+    deflected rails made to fail, so that every pass's state comes from the continuation alone:
+    it starts with every wheel's lateral and vertical force within 1e-6 N of the start found
+    directly (measured 1.6e-9 N and 1.5e-8 N, on forces up to 19 kN lateral and 102 kN vertical: the
+    same fixed point, reached within the two routes' tolerances), and the continuation took more
+    than one step per pass (4 passes, 53 Newtons). A continuation that stalls names where and why."""
     car, vehicle, contact, b0 = power_car
     speed, curve = 190 / 3.6, Curve(2000.0, CANT)
 
@@ -245,18 +247,34 @@ def test_curving_start_where_newton_fails_on_the_deflected_rails_is_found_by_con
         return run.Y[:, 0], run.Q[:, 0]
 
     direct = start()
-    newton, calls = track3d_start._steady_on_rails, []
+    newton, continued_on_rails = track3d_start._steady_on_rails, track3d_start._continued_on_rails
+    state = {"inside": False, "passes": 0, "steps": 0}
 
-    def first_fails(*args, **kwargs):
-        calls.append(1)
-        if len(calls) == 1:
+    def counted_continuation(*args, **kwargs):
+        state["inside"], state["passes"] = True, state["passes"] + 1
+        try:
+            return continued_on_rails(*args, **kwargs)
+        finally:
+            state["inside"] = False
+
+    def newton_inside_the_continuation_only(*args, **kwargs):
+        if not state["inside"]:
             raise Track3DError("forced: no step along Newton's direction lowers the residual")
+        state["steps"] += 1
         return newton(*args, **kwargs)
 
-    monkeypatch.setattr(track3d_start, "_steady_on_rails", first_fails)
+    monkeypatch.setattr(track3d_start, "_continued_on_rails", counted_continuation)
+    monkeypatch.setattr(track3d_start, "_steady_on_rails", newton_inside_the_continuation_only)
     continued = start()
-    assert len(calls) > 2  # the continuation took steps
+    assert state["passes"] >= 1 and state["steps"] > state["passes"]
     assert np.abs(continued[0] - direct[0]).max() < 1e-6 and np.abs(continued[1] - direct[1]).max() < 1e-6
+
+    def always_fails(*args, **kwargs):
+        raise Track3DError("forced failure")
+
+    monkeypatch.setattr(track3d_start, "_steady_on_rails", always_fails)
+    with pytest.raises(TTBI3DError, match=r"stalled at 0 % of the way \(forced failure\)"):
+        start()
 
 
 def test_a_run_longer_than_the_route_stays_on_the_rails(power_car):

@@ -17,7 +17,8 @@ Compilation (the first run; issue 12): numba compiles each callee on its own and
 linked, inside every caller, so the depth of the call tree and the number of functions set the
 time. Only the two kernels called from Python (`sweep_kernel`, `history_kernel`) are cached;
 small callees are inlined into their caller in numba's IR (`_inlined`), the others compiled
-without the Python and C entry points that nothing uses (`_callee`); flags are passed as
+without the Python and C entry points that nothing uses (`_callee`; those that allocate no array
+also without reference counting: `eurocheck.callee.callee`); flags are passed as
 variables, never constants, so that no callee compiles twice for two literal values; the
 speeds run on threads over the GIL-free `sweep_kernel` rather than numba's parallel loops.
 """
@@ -44,7 +45,8 @@ NEWTON_TOLERANCE = 1e-6
 #: and never closer than HERMITE_FLOOR of it.
 HERMITE_SAFETY = 4.0
 HERMITE_FLOOR = 1e-7
-#: A callee compiled on its own, with no Python or C entry point (called only from kernels).
+#: A callee compiled on its own, with no Python or C entry point (called only from kernels), that
+#: allocates arrays, so needs numba's runtime (the others: eurocheck.callee.callee).
 _callee = numba.njit(no_cpython_wrapper=True, no_cfunc_wrapper=True)
 #: A small callee inlined into its caller in numba's IR: compiled once there, not also on its own.
 _inlined = numba.njit(inline="always")

@@ -61,7 +61,7 @@ def _dot(a, b):
     return (s0 + s1) + (s2 + s3)
 
 
-@callable_callee
+@callee
 def _profile(r, r1, r2, x0, dx, x):
     """Irregularity and its derivatives, linear between samples (zero outside the profile)."""
     s = (x - x0) / dx
@@ -72,7 +72,7 @@ def _profile(r, r1, r2, x0, dx, x):
     return r[i] + f * (r[i + 1] - r[i]), r1[i] + f * (r1[i + 1] - r1[i]), r2[i] + f * (r2[i + 1] - r2[i])
 
 
-@callable_callee
+@callee
 def suspension_forces(u, ud, gravity, s_up_b, s_up_p, s_up_lev, s_lo_b, s_lo_p, s_lo_lev, s_k, s_c, force_v):
     """Gravity plus every suspension's force on the vehicle DOFs (upper point compression positive)."""
     for i in range(force_v.size):
@@ -95,7 +95,7 @@ def suspension_forces(u, ud, gravity, s_up_b, s_up_p, s_up_lev, s_lo_b, s_lo_p, 
             force_v[s_lo_p[s]] += f * s_lo_lev[s]
 
 
-@callable_callee
+@callee
 def zhai_step(x, v, a, a_prev, dt, first):
     """One step of Zhai's scheme for every DOF of (x, v) with accelerations a (now) and a_prev."""
     psi = 0.0 if first else PSI
@@ -115,7 +115,7 @@ def allocate_samples(n_steps, out_every, n_wheels, n_points, n_pivots):
     return np.zeros(n_out), np.zeros((n_wheels, n_out)), *deck, np.zeros((n_pivots, n_out)), np.zeros(n_wheels, dtype=np.int64)
 
 
-@callable_callee
+@callee
 def record_sample(k, t, contact, point_phi, q, qdd, udd, pivot_b, pivot_p, pivot_lev, t_out, f_out, d_out, a_out, c_out):
     """Store sample k: contact forces, the deck at the points (modal superposition), the carbody
     acceleration at the pivots."""
@@ -174,7 +174,7 @@ def modal_propagator(omega, zeta, dt):
     )
 
 
-@callable_callee
+@callee
 def midstep_load(modal, modal_prev, modal_mid, first):
     """The modal load at the step's midpoint into modal_mid: 1.5 f - 0.5 f- (module docstring), f
     itself at the first step; modal_prev takes f for the next step."""

@@ -207,23 +207,33 @@ class _ContinuationStalled(TTBI3DError):
         self.state, self.fraction = state, fraction
 
 
-def _continued_curving_state(vehicle: Vehicle3D, contact: ContactTables, loads: np.ndarray, curvature: float) -> np.ndarray:
-    """steady_curving_state by continuation from the straight track's static state: the curve's
-    loads and curvature scaled by t from 0 to 1, each step from the last solution (a sharp curve,
-    where the flanges close, is out of Newton's reach from centred wheelsets); the step in t grows
-    after a success and halves after a failure, down to 1/256 (then _ContinuationStalled)."""
-    u = static_state_3d(vehicle, contact)
+def continuation(solve, u: np.ndarray, stalled) -> np.ndarray:
+    """solve(1, .) by continuation: solve(t, u) for t from 0 (where u is the solution) to 1, each
+    from the last solution; the step in t grows by 1.5 after a success and halves after a failure
+    (TTBI3DError, LinAlgError), down to 1/256: then _ContinuationStalled(stalled(t, failure)) with
+    the last solution and its t."""
     t, step = 0.0, 0.25
     while t < 1.0:
         trial = min(1.0, t + step)
         try:
-            u = steady_curving_state(vehicle, contact, vehicle.gravity + trial * (loads - vehicle.gravity), trial * curvature, u)
+            u = solve(trial, u)
             t, step = trial, 1.5 * step
-        except (TTBI3DError, np.linalg.LinAlgError):
+        except (TTBI3DError, np.linalg.LinAlgError) as exc:
             step *= 0.5
             if step < 1.0 / 256.0:
-                raise _ContinuationStalled(f"no steady curving state found: the continuation from straight track stalled at {100 * t:.0f} % of the curve's loads", u, t) from None
+                raise _ContinuationStalled(stalled(t, exc), u, t) from exc
     return u
+
+
+def _continued_curving_state(vehicle: Vehicle3D, contact: ContactTables, loads: np.ndarray, curvature: float) -> np.ndarray:
+    """steady_curving_state by continuation from the straight track's static state: the curve's
+    loads and curvature scaled by t from 0 to 1 (a sharp curve, where the flanges close, is out of
+    Newton's reach from centred wheelsets)."""
+    return continuation(
+        lambda t, u: steady_curving_state(vehicle, contact, vehicle.gravity + t * (loads - vehicle.gravity), t * curvature, u),
+        static_state_3d(vehicle, contact),
+        lambda t, exc: f"no steady curving state found: the continuation from straight track stalled at {100 * t:.0f} % of the curve's loads",
+    )
 
 
 #: Settling in time where the continuation stalls: chunks of this many seconds [s], at most

@@ -20,7 +20,7 @@ import numpy as np
 
 from eurocheck.ttbi._track_kernel3d import R_Y_LEFT, R_Z_LEFT
 from eurocheck.ttbi.errors3d import TTBI3DError
-from eurocheck.ttbi.states3d import contacts_at_rest, static_state_3d, steady_curving_state, wheelset_newton, wheelset_values
+from eurocheck.ttbi.states3d import contacts_at_rest, continuation, static_state_3d, steady_curving_state, wheelset_newton, wheelset_values
 from eurocheck.ttbi.track3d import Track3D, Track3DError, rail_at, static_track_3d
 
 
@@ -117,14 +117,15 @@ def _curving_on_track(vehicle, contact, track: Track3D, wheel_x, loads, u, w, th
     track again under the new wheel forces, until the rails move by less than `tolerance` [m]
     (each pass shrinks the move by about 2.3 on the ballasted track, whose sleepers sway: some 15
     passes there). Where Newton finds no state on the new rails from the re-seated vehicle (the
-    full HSLM-A3 on the slab track in a 5000 m curve with 100 mm cant at 300 km/h), the rails are moved there by continuation from the last rails
-    on which it did (`_continued_on_rails`), the first of them the level rails of `level_state`."""
+    full HSLM-A3 on the slab track in a 5000 m curve with 100 mm cant at 300 km/h), the rails are
+    moved there by continuation from the last rails on which it did (`_continued_on_rails`), the
+    first of them the level rails, on which `level_state` is the steady state."""
     solved = (np.zeros((wheel_x.size, 4)), level_state)
     for _ in range(iterations):
         rails = _rails_at_wheelsets(track, w, theta, wheel_x)
         try:
             u = _steady_on_rails(vehicle, contact, loads, u, rails, speed, curvature)
-        except Track3DError:
+        except (Track3DError, np.linalg.LinAlgError):
             u = _continued_on_rails(vehicle, contact, loads, *solved, rails, speed, curvature)
         solved = (rails, u)
         Q, Y = wheel_forces_at_rest(vehicle, contact, u, speed, curvature, rails)
@@ -135,17 +136,16 @@ def _curving_on_track(vehicle, contact, track: Track3D, wheel_x, loads, u, w, th
 
 
 def _continued_on_rails(vehicle, contact, loads, rails_from, u_from, rails_to, speed, curvature):
-    """`_steady_on_rails` on rails_to by continuation from u_from, the state on rails_from: the
-    rails moved by the fraction t from 0 to 1, each Newton from the last solution; the step in t
-    grows after a success and halves after a failure, down to 1/256."""
-    u, t, step = u_from, 0.0, 0.25
-    while t < 1.0:
-        trial = min(1.0, t + step)
-        try:
-            u = _steady_on_rails(vehicle, contact, loads, u, rails_from + trial * (rails_to - rails_from), speed, curvature)
-            t, step = trial, 1.5 * step
-        except (Track3DError, np.linalg.LinAlgError):
-            step *= 0.5
-            if step < 1.0 / 256.0:
-                raise Track3DError(f"no steady state of the vehicle on the deflected track found: the continuation from the last rails solved stalled at {100 * t:.0f} % of the way") from None
-    return u
+    """`_steady_on_rails` on rails_to by continuation (states3d.continuation) from u_from, the
+    state on rails_from: the rails moved by the fraction t from 0 to 1."""
+
+    def solve(t, u):
+        return _steady_on_rails(vehicle, contact, loads, u, rails_from + t * (rails_to - rails_from), speed, curvature)
+
+    def stalled(t, exc):
+        return f"no steady state of the vehicle on the deflected track found: the continuation from the last rails solved stalled at {100 * t:.0f} % of the way ({exc})"
+
+    try:
+        return continuation(solve, u_from, stalled)
+    except TTBI3DError as exc:
+        raise Track3DError(str(exc)) from exc
