@@ -29,3 +29,13 @@ callee = numba.njit(no_cpython_wrapper=True, no_cfunc_wrapper=True, _nrt=False)
 
 #: A helper that tests also call from Python: cached, with its entry point, no reference counting.
 callable_callee = numba.njit(cache=True, _nrt=False)
+
+#: A callee inlined into each caller in numba's IR, for a helper called per wheel with a long
+#: argument list (LLVM leaves a large helper a call, its arrays passed and reloaded at every
+#: call). `_kernel3d._wheel_contact` and `_creep` so inlined, against both plain callees, in one
+#: process, the runs interleaved (5 each, least and median CPU time), the same bits:
+#: `benchmarks/ttbi_one_path.py`'s crossing on rigid rails (flat treads, no creep) 0.68 and
+#: 0.73 s -> 0.51 and 0.53 s; a crossing of examples/d51-slab-25m-3d (cone, creep) 2.32 and
+#: 3.85 s -> 2.07 and 2.62 s. numba inlines only calls of at most 30 arguments (CPython passes
+#: more as *args, which numba cannot inline).
+inlined_callee = numba.njit(inline="always", no_cpython_wrapper=True, no_cfunc_wrapper=True, _nrt=False)

@@ -62,7 +62,7 @@ import math
 import numba
 import numpy as np
 
-from eurocheck.callee import callee
+from eurocheck.callee import callee, inlined_callee
 from eurocheck.ttbi._kernel import _dot, _shape, modal_step, zhai_step
 
 LEFT, RIGHT = 0, 1
@@ -150,7 +150,7 @@ def _modal_load(Q, Y, on, phi, lateral, out):
                         out[m] += y_w * phi[j, 2 + i, m]
 
 
-@callee
+@inlined_callee
 def _creep(i, k, s, r0, speed, n, n23, cg, sg, r_k, ydw, phid_w, psi_w, psid_w, yd_rail, k11, k22, k23, k33, mu, curvature):
     """Saturated creep forces (F_x, F_t) and spin moment M_sp of point k of wheel side i (module docstring)."""
     # the curve terms are separate subtractions: with curvature 0 they subtract an exact zero,
@@ -165,7 +165,7 @@ def _creep(i, k, s, r0, speed, n, n23, cg, sg, r_k, ydw, phid_w, psi_w, psid_w, 
     return f_x * factor, f_t * factor, m_sp
 
 
-@callee
+@inlined_callee
 def _wheel_contact(i, s, r0, speed, zw, yw, phi_w, ydw, phid_w, psi_w, psid_w, z_rail, y_rail, yd_rail,
                    e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature, out):  # fmt: skip
     """Forces of every contact point of wheel side i on its wheelset: out = (F_y, F_z, M_roll,
