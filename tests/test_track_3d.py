@@ -17,7 +17,7 @@ from eurocheck.ttbi.model3d import WheelRailSpec, setup_3d
 from eurocheck.ttbi.outcome3d import crossing_maxima_3d
 from eurocheck.ttbi.simulate import crossing, hertz_constant
 from eurocheck.ttbi.track import RAIL_60E1_LATERAL_I, ballasted_zhai, ballastless_d51
-from eurocheck.ttbi import track3d_start
+from eurocheck.ttbi import track3d, track3d_start
 from eurocheck.ttbi.track3d import Track3DError, static_track_3d, track_3d
 from test_curving_3d import CANT, no_bridge, power_car, unbalanced  # noqa: F401 (power_car: the HSLM-A1 power car fixture)
 
@@ -104,6 +104,41 @@ def test_track_alone_reproduces_the_vertical_plane_track_model(case):
     reference, _, wheelset = flat_tread_runs(case, ballastless_d51(), APPROACH, 0.3)
     assert np.abs(wheelset - reference.wheel_forces).max() < 1e-9 * reference.wheel_forces.max()
     assert np.ptp(reference.wheel_forces[0]) > 0.01 * reference.wheel_forces[0, 0]  # the start transient both share
+
+
+@pytest.mark.parametrize("model", [ballastless_d51(), ballasted_zhai()], ids=["ballastless", "ballasted"])
+def test_lateral_rows_left_at_rest_change_no_number(case, model, monkeypatch):
+    """Where no lateral force can reach the rails (the vertical-plane train on flat treads, the
+    bridge's vertical shapes alone), the kernel leaves the rails' and the sleepers' lateral rows
+    at rest (track3d.lateral_rails_move): the wheel loads and the deck equal, to the last bit,
+    those of the run that integrates every row. S1002 treads (contact angles) and the bridge's
+    lateral shapes each need the lateral rows."""
+    c, bridge, train = case
+    setup = setup_3d(train, bridge, WheelRailSpec(), None, c.output_points, APPROACH)
+    assert setup.bridge.lateral
+    setup = dataclasses.replace(setup, bridge=dataclasses.replace(setup.bridge, lateral=False))
+    flat = flat_contact(0.5 * hertz_constant(0.43), 0.43)
+    chosen = []
+    original = track3d.lateral_rails_move
+
+    def spy(*args):
+        chosen.append(original(*args))
+        return chosen[-1]
+
+    monkeypatch.setattr(track3d, "lateral_rails_move", spy)
+    run = lambda: crossing3d(setup.bridge, setup.vehicle, flat, SPEED, setup.points, None, approach=APPROACH, duration=0.1, out_every=1, track=model)  # noqa: E731
+    at_rest = run()
+    monkeypatch.setattr(track3d, "lateral_rails_move", lambda *args: True)
+    every_row = run()
+    assert chosen == [False]
+    for a, b in ((at_rest.Q, every_row.Q), (at_rest.deck_vertical_acceleration, every_row.deck_vertical_acceleration), (at_rest.carbody_vertical, every_row.carbody_vertical)):
+        assert np.array_equal(a, b)
+    assert np.ptp(at_rest.Q[0]) > 0.01 * at_rest.Q[0, 0]  # the start transient: something to compare
+    monkeypatch.setattr(track3d, "lateral_rails_move", spy)
+    crossing3d(setup.bridge, setup.vehicle, setup.contact, STABLE_SPEED, setup.points, None, approach=APPROACH, duration=0.001, track=model)
+    with_lateral_deck = dataclasses.replace(setup.bridge, lateral=True)
+    crossing3d(with_lateral_deck, setup.vehicle, flat, SPEED, setup.points, None, approach=APPROACH, duration=0.001, track=model)
+    assert chosen[1:] == [True, True]
 
 
 def test_moving_start_is_near_the_steady_support_passing(case):

@@ -178,7 +178,7 @@ def _wheel_contact(i, s, r0, speed, zw, yw, phi_w, ydw, phid_w, psi_w, psid_w, z
         if math.isnan(e_k):
             continue
         g = _lerp(gamma[i, k], node, t)
-        cg, sg = math.cos(g), math.sin(g)
+        cg, sg = (1.0, 0.0) if g == 0.0 else (math.cos(g), math.sin(g))  # a flat tread: no trigonometry
         delta = (zw + s * phi_w - z_rail + e_k) * cg
         if delta <= 0.0:
             continue

@@ -414,9 +414,11 @@ def _crossing_on_track(bridge, vehicle, contact, speed, points, irregularities, 
     point_l = 0.5 * (_point_shapes(bridge, points, 2) + _point_shapes(bridge, points, 3))
     propagator = _kernel.modal_propagator(bridge.omega, bridge.zeta, dt)
     c = contact
+    wd = -speed * theta if moving_start else np.zeros_like(w)
+    lateral_rails = track3d.lateral_rails_move(track, bridge, vehicle, contact, curvature, w, wd, theta)
     with deferred_interrupts():  # a Ctrl-C inside compiled code can crash the process
         out = _track_kernel3d.integrate3d_track(
-            bridge.omega, bridge.zeta, propagator, float(bridge.deck_length), bool(bridge.lateral),
+            bridge.omega, bridge.zeta, propagator, float(bridge.deck_length), bool(bridge.lateral), lateral_rails,
             vehicle.mass.astype(float), K.indptr.astype(np.int64), K.indices.astype(np.int64), K.data.astype(float), C.indptr.astype(np.int64), C.indices.astype(np.int64), C.data.astype(float), np.asarray(gravity, dtype=float),
             vehicle.wheelset_offsets.astype(float), np.ascontiguousarray(vehicle.wheelset_dofs, dtype=np.int64), vehicle.b0.astype(float), vehicle.r0.astype(float),
             c.e, c.gamma, c.radius, float(c.y0), float(c.dy), c.c_h, c.k11, c.k22, c.k23, c.k33, float(c.mu), curvature,
@@ -424,6 +426,6 @@ def _crossing_on_track(bridge, vehicle, contact, speed, points, irregularities, 
             float(speed), x_front0, dt, n_steps, stride,
             point_v, point_l, channels[0], channels[1],
             *track3d.kernel_arguments(track, bridge),
-            np.zeros(bridge.omega.size), np.zeros(bridge.omega.size), u, np.array(ud, dtype=float), w, -speed * theta if moving_start else np.zeros_like(w), theta,
+            np.zeros(bridge.omega.size), np.zeros(bridge.omega.size), u, np.array(ud, dtype=float), w, wd, theta,
         )  # fmt: skip
     return _result(out, vehicle, contact, speed, x_front0, Q0, dt, u)

@@ -338,6 +338,23 @@ def node_shapes(bridge, track: Track3D) -> tuple[int, np.ndarray]:
     return int(on[0]), np.ascontiguousarray(shapes)
 
 
+def lateral_rails_move(track: Track3D, bridge, vehicle, contact, curvature: float, w: np.ndarray, wd: np.ndarray, theta: np.ndarray) -> bool:
+    """False where no lateral force ever reaches the rails, so that the kernel may leave their
+    lateral rows (and the sleepers') at rest: every tabulated contact angle zero (a flat tread:
+    Y = N sin 0 - F_t cos 0 = -F_t), no lateral creep force F_t (no creep coefficients, or no
+    lateral, roll or yaw freedom of a wheelset to creep with on straight track, which adds no
+    spin), no lateral bridge shapes, and those rows at rest at the start. Then the full
+    integration keeps them exactly zero too: the same numbers either way, at the cost of the
+    vertical rails alone."""
+    gamma = contact.gamma[~np.isnan(contact.e)]
+    no_creep = not any(np.any(k) for k in (contact.k11, contact.k22, contact.k23, contact.k33))
+    nothing_to_creep = bool(np.all(vehicle.wheelset_dofs[:, [0, 2, 3]] < 0)) and curvature == 0.0
+    lateral_rows = [R_Y_LEFT, R_Y_RIGHT] + ([SLEEPER_LATERAL] if track.ballasted else [])
+    at_rest = all(not np.any(a.reshape(-1, track.n)[lateral_rows]) for a in (w, wd, theta))
+    still = not np.any(gamma) and (no_creep or nothing_to_creep) and not bridge.lateral and at_rest
+    return not still
+
+
 def reciprocal(mass: np.ndarray) -> np.ndarray:
     """1 / mass, zero where there is none (the kernel multiplies)."""
     return np.where(mass > 0.0, 1.0 / np.maximum(mass, 1e-300), 0.0)
