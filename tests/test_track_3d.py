@@ -141,6 +141,55 @@ def test_lateral_rows_left_at_rest_change_no_number(case, model, monkeypatch):
     assert chosen[1:] == [True, True]
 
 
+@pytest.mark.parametrize("model", [None, ballastless_d51(), ballasted_zhai()], ids=["rigid-rails", "ballastless", "ballasted"])
+def test_mirrored_sides_integrate_one_rail_seat_for_the_same_numbers(case, model, monkeypatch):
+    """The vertical-plane train on flat treads (crossing3d.from_vertical, flat_contact), the same
+    level profile under both rails, the bridge's vertical shapes alone: every right wheel meets
+    what its left wheel meets (crossing3d.sides_mirror), so the kernels take the left wheel's
+    contact for it and, on the track, integrate the left rail seat alone. Wheel loads, deck and
+    carbody equal those of computing both sides: to the last bit on rigid rails and on ballast,
+    within 1e-12 on the slab track, whose static start differs between the rails by the sparse
+    solve's round-off (track3d.mirrored_seats takes their mean). A profile on one rail alone does
+    not mirror. (The D5.1 25 m bridge as a beam without torsion, seed 002 Table 1.)"""
+    from eurocheck.bridges.continuous import Section, continuous_bridge
+    from eurocheck.ttbi import crossing3d as module
+    from eurocheck.ttbi.crossing3d import Bridge3D, RailIrregularities, from_vertical
+
+    _, _, train = case
+    deck = Bridge3D.from_modal(continuous_bridge((25.0,), (Section(0.0, 25.0, 152e9, 33_100.0),), 0.01, n_modes=3))  # D5.1 Table 1, no torsion
+    vehicle = from_vertical(train, 0.75, 0.43)
+    flat = flat_contact(0.5 * hertz_constant(0.43), 0.43)
+    x = np.arange(-20.0, 80.0, 0.25)
+    level = 1e-3 * np.sin(2 * np.pi * x / 7.0) * np.clip((x + 20.0) / 10.0, 0.0, 1.0)
+    zero = np.zeros_like(x)
+    chosen = []
+    original = module.sides_mirror
+
+    def spy(*args):
+        chosen.append(original(*args))
+        return chosen[-1]
+
+    def run(z_right=level):
+        rails = RailIrregularities(float(x[0]), 0.25, level, z_right, zero, zero)
+        on_track = {} if model is None else {"track": model, "track_moving_start": False}
+        return crossing3d(deck, vehicle, flat, SPEED, [12.5], rails, approach=5.0, duration=0.3, out_every=1, **on_track)
+
+    monkeypatch.setattr(module, "sides_mirror", spy)
+    one_seat = run()
+    one_rail_profile = run(zero)
+    monkeypatch.setattr(module, "sides_mirror", lambda *args: False)
+    both = run()
+    assert chosen == [True, False]
+    exact = model is None or model.ballasted
+    for a, b in ((one_seat.Q, both.Q), (one_seat.deck_vertical_acceleration, both.deck_vertical_acceleration), (one_seat.carbody_vertical, both.carbody_vertical)):
+        if exact:
+            assert np.array_equal(a, b)
+        else:
+            assert np.abs(a - b).max() <= 1e-12 * np.abs(b).max()
+    assert np.abs(one_seat.deck_vertical_acceleration).max() > 0.1  # the train is on the deck
+    assert np.abs(one_rail_profile.Q[0] - one_rail_profile.Q[1]).max() > 1e-3 * one_rail_profile.Q[0].max()  # the sides differ there
+
+
 def test_moving_start_is_near_the_steady_support_passing(case):
     """The track starts with its deflection carried along with the train (-V dw/dx, the moving
     load's inertia -m V^2 w''): on flat treads the first wheel's load varies over the first

@@ -230,12 +230,14 @@ def _take_wheel_forces(work, w, dof_z, dof_y, dof_roll, dof_yaw, Y, Q, flange, t
 
 
 @callee
-def _contact_forces(front, speed, lateral, q, qd, u, ud, force_v, ws_offset, ws_dof, b0, r0,
+def _contact_forces(front, speed, lateral, mirrored, q, qd, u, ud, force_v, ws_offset, ws_dof, b0, r0,
                     on, phi, irr, irr_x0, irr_dx,
                     e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature,
                     Q, Y, offset, flange, touching, work, rail):  # fmt: skip
     """Every wheel's contact forces: onto the vehicle DOFs (force_v), Q and Y per wheel, each
-    wheelset's offset from the track centre, flags of flange contact and of any contact."""
+    wheelset's offset from the track centre, flags of flange contact and of any contact.
+    `mirrored`: each right wheel meets exactly what its left wheel meets (`crossing3d.sides_mirror`)
+    and takes the left wheel's contact."""
     for j in range(ws_offset.size):
         x = front - ws_offset[j]
         dof_y, dof_z, dof_roll, dof_yaw = ws_dof[j, 0], ws_dof[j, 1], ws_dof[j, 2], ws_dof[j, 3]
@@ -252,8 +254,9 @@ def _contact_forces(front, speed, lateral, q, qd, u, ud, force_v, ws_offset, ws_
                     y_rail += _dot(phi[j, 2 + i], q)
                     yd_rail = _dot(phi[j, 2 + i], qd)  # the rail's material velocity (module docstring)
             centre += 0.5 * y_rail
-            _wheel_contact(i, s, r0[j], speed, zw, yw, phi_w, ydw, phid_w, psi_w, psid_w, z_rail, y_rail, yd_rail,
-                           e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature, work)  # fmt: skip
+            if not (mirrored and i == RIGHT):  # mirrored: `work` holds the left wheel's contact
+                _wheel_contact(i, s, r0[j], speed, zw, yw, phi_w, ydw, phid_w, psi_w, psid_w, z_rail, y_rail, yd_rail,
+                               e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature, work)  # fmt: skip
             _take_wheel_forces(work, 2 * j + i, dof_z, dof_y, dof_roll, dof_yaw, Y, Q, flange, touching, force_v)
         offset[j] = yw - centre
 
@@ -288,7 +291,7 @@ def _deck_points(point_phi, q, qdd, d_out, a_out, k):
 
 @numba.njit(cache=True)
 def integrate3d(
-    omega, zeta, propagator, xb, coefficients, deck_length, lateral,
+    omega, zeta, propagator, xb, coefficients, deck_length, lateral, mirrored,
     mass, k_indptr, k_indices, k_data, c_indptr, c_indices, c_data, gravity,
     ws_offset, ws_dof, b0, r0,
     e, gamma, radius, y0, dy, c_h, k11, k22, k23, k33, mu, curvature,
@@ -299,7 +302,8 @@ def integrate3d(
 ):  # fmt: skip
     """Integrate from the given state (modified in place). coefficients (4, n_pieces, 4, n_modes):
     vertical shape at the left rail, at the right rail, lateral shape at the left rail, at the
-    right rail (y right positive); `lateral` False skips the lateral shapes. ws_dof (n_ws, 4): DOF
+    right rail (y right positive); `lateral` False skips the lateral shapes; `mirrored`: each
+    right wheel meets what its left wheel meets (`_contact_forces`). ws_dof (n_ws, 4): DOF
     of each wheelset's y, z, roll, yaw (-1 absent; z required). Contact tables e, gamma, radius
     (2 sides, n_points, n_grid) on the grid y0 + dy i; c_h, k11.. (2, n_points). irr (4, n):
     irregularities (Z_LEFT, Z_RIGHT, Y_LEFT, Y_RIGHT) on x0 + dx i. curvature: 1 / R [1/m] of a
@@ -335,7 +339,7 @@ def integrate3d(
             force_v[i] = gravity[i]
         _csr_force(k_indptr, k_indices, k_data, u, force_v)
         _csr_force(c_indptr, c_indices, c_data, ud, force_v)
-        _contact_forces(front, speed, lateral, q, qd, u, ud, force_v, ws_offset, ws_dof, b0, r0,
+        _contact_forces(front, speed, lateral, mirrored, q, qd, u, ud, force_v, ws_offset, ws_dof, b0, r0,
                         on, phi, irr, irr_x0, irr_dx,
                         e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature,
                         Q, Y, offset, flange, touching, work, rail)  # fmt: skip

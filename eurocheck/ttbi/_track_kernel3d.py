@@ -49,6 +49,17 @@ SLAB_ROWS, BALLASTED_ROWS = 5, 9
 
 
 @callee
+def _integrated(row, lateral_rails, mirrored, ballasted):
+    """Whether the kernel integrates track row `row`: the lateral rows (the rails', the sleepers')
+    only with `lateral_rails`, the right rail seat's vertical rows only where not `mirrored`."""
+    if row == R_Y_LEFT or row == R_Y_RIGHT or (ballasted and row == SLEEPER_LATERAL):
+        return lateral_rails
+    if row == R_Z_RIGHT or (ballasted and (row == SLEEPER_RIGHT or row == BALLAST_RIGHT)):
+        return not mirrored
+    return True
+
+
+@callee
 def _deck_bases(q, qd, node_phi, first, lateral, ballasted, rigid_ballast, base, base_rate, w, wd, n):
     """The deck under the rails at the deck nodes first .. first + n_on - 1 (base (4, n)); the
     slab's deck nodes set to the mean of the two rails' vertical displacements, or the ballast
@@ -78,11 +89,13 @@ def _deposit(v, load, h1, h2, h3, h4, force_r, moments):
 
 
 @callee
-def _rail_contact(front, speed, lateral_rails, u, ud, force_v, ws_offset, ws_dof, b0, r0, irr, irr_x0, irr_dx,
+def _rail_contact(front, speed, lateral_rails, mirrored, u, ud, force_v, ws_offset, ws_dof, b0, r0, irr, irr_x0, irr_dx,
                   e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature,
                   x0, spacing, n, w, wd, theta, force_r, moments, Q, Y, offset, flange, touching, work, rail):  # fmt: skip
     """Every wheel on its rail: contact forces onto the vehicle, Q and Y per wheel, and their
-    work-equivalent nodal forces and moments on the rail rows of force_r and moments (module docstring)."""
+    work-equivalent nodal forces and moments on the rail rows of force_r and moments (module
+    docstring). `mirrored`: each right wheel takes its left wheel's contact, and the right rail
+    (not integrated) no load."""
     for j in range(ws_offset.size):
         x = front - ws_offset[j]
         dof_y, dof_z, dof_roll, dof_yaw = ws_dof[j, 0], ws_dof[j, 1], ws_dof[j, 2], ws_dof[j, 3]
@@ -97,28 +110,32 @@ def _rail_contact(front, speed, lateral_rails, u, ud, force_v, ws_offset, ws_dof
         for i in range(2):
             s = b0[j] if i == RIGHT else -b0[j]
             vz, vy = (R_Z_LEFT + i) * n + node, (R_Y_LEFT + i) * n + node
-            z_rail = rail[Z_LEFT + i] + h1 * w[vz] + h2 * theta[vz] + h3 * w[vz + 1] + h4 * theta[vz + 1]
+            own = not (mirrored and i == RIGHT)  # else `work` holds the left wheel's contact
             if lateral_rails:
                 y_rail = rail[Y_LEFT + i] + h1 * w[vy] + h2 * theta[vy] + h3 * w[vy + 1] + h4 * theta[vy + 1]
                 yd_rail = (1.0 - xi) * wd[vy] + xi * wd[vy + 1]  # linear between the nodes
             else:  # the lateral rows at rest (integrate3d_track)
                 y_rail, yd_rail = rail[Y_LEFT + i], 0.0
             centre += 0.5 * y_rail
-            _wheel_contact(i, s, r0[j], speed, zw, yw, phi_w, ydw, phid_w, psi_w, psid_w, z_rail, y_rail, yd_rail,
-                           e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature, work)  # fmt: skip
+            if own:
+                z_rail = rail[Z_LEFT + i] + h1 * w[vz] + h2 * theta[vz] + h3 * w[vz + 1] + h4 * theta[vz + 1]
+                _wheel_contact(i, s, r0[j], speed, zw, yw, phi_w, ydw, phid_w, psi_w, psid_w, z_rail, y_rail, yd_rail,
+                               e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature, work)  # fmt: skip
             wh = 2 * j + i
             _take_wheel_forces(work, wh, dof_z, dof_y, dof_roll, dof_yaw, Y, Q, flange, touching, force_v)
-            _deposit(vz, Q[wh], h1, h2, h3, h4, force_r, moments)
+            if own:
+                _deposit(vz, Q[wh], h1, h2, h3, h4, force_r, moments)
             if lateral_rails:
                 _deposit(vy, Y[wh], h1, h2, h3, h4, force_r, moments)
         offset[j] = yw - centre
 
 
 @callee
-def _slab_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, lateral_rails, k_v, c_v, k_l, c_l, k_s, c_s, n, modal):
+def _slab_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, lateral_rails, mirrored, k_v, c_v, k_l, c_l, k_s, c_s, n, modal):
     """Ballastless: fastener forces on the rails (the lateral ones where `lateral_rails`) and,
     off the deck, on the slab (and the subgrade under it); on the deck the fasteners' forces are
-    the modal load (modal, zeroed here)."""
+    the modal load (modal, zeroed here). `mirrored`: the right rail's vertical fastener force is
+    the left's (the right rail is not integrated)."""
     for m in range(modal.size):
         modal[m] = 0.0
     for j in range(n):
@@ -126,9 +143,10 @@ def _slab_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, 
         slab = SLAB * n + j
         for i in range(2):
             vz, vy = (R_Z_LEFT + i) * n + j, (R_Y_LEFT + i) * n + j
-            zb, zbd = (base[i, j], base_rate[i, j]) if on else (w[slab], wd[slab])
-            pad_v = k_v[j] * (w[vz] - zb) + c_v[j] * (wd[vz] - zbd)
-            force_r[vz] -= pad_v
+            if not (mirrored and i == 1):
+                zb, zbd = (base[i, j], base_rate[i, j]) if on else (w[slab], wd[slab])
+                pad_v = k_v[j] * (w[vz] - zb) + c_v[j] * (wd[vz] - zbd)
+                force_r[vz] -= pad_v
             if on:
                 phi = node_phi[j - first]
                 for m in range(modal.size):
@@ -148,12 +166,13 @@ def _slab_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, 
 
 
 @callee
-def _ballasted_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, lateral_rails, k_v, c_v, k_l, c_l,
+def _ballasted_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, lateral_rails, mirrored, k_v, c_v, k_l, c_l,
                         k_b, c_b, k_s, c_s, k_bl, c_bl, rigid_ballast, n, modal):  # fmt: skip
     """Ballasted: the fastener, ballast and sub-ballast forces under each rail seat and the
     sleeper's lateral support (module docstring; the lateral ones where `lateral_rails`); on the
     deck the forces of the lowest springs (the ballast springs where the ballast moves with the
-    deck) are the modal load (modal, zeroed here)."""
+    deck) are the modal load (modal, zeroed here). `mirrored`: the right rail seat's forces are the
+    left's (its rail, sleeper half and ballast are not integrated)."""
     for m in range(modal.size):
         modal[m] = 0.0
     for j in range(n):
@@ -162,13 +181,14 @@ def _ballasted_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_
         for i in range(2):
             vz, vy = (R_Z_LEFT + i) * n + j, (R_Y_LEFT + i) * n + j
             sz, bz = (SLEEPER_LEFT + i) * n + j, (BALLAST_LEFT + i) * n + j
-            pad_v = k_v[j] * (w[vz] - w[sz]) + c_v[j] * (wd[vz] - wd[sz])
-            ballast = k_b[j] * (w[sz] - w[bz]) + c_b[j] * (wd[sz] - wd[bz])
-            zb, zbd = (base[i, j], base_rate[i, j]) if on else (0.0, 0.0)
-            bottom = k_s[j] * (w[bz] - zb) + c_s[j] * (wd[bz] - zbd)
-            force_r[vz] -= pad_v
-            force_r[sz] += pad_v - ballast
-            force_r[bz] += ballast - bottom  # never read where the ballast moves with the deck
+            if not (mirrored and i == 1):
+                pad_v = k_v[j] * (w[vz] - w[sz]) + c_v[j] * (wd[vz] - wd[sz])
+                ballast = k_b[j] * (w[sz] - w[bz]) + c_b[j] * (wd[sz] - wd[bz])
+                zb, zbd = (base[i, j], base_rate[i, j]) if on else (0.0, 0.0)
+                bottom = k_s[j] * (w[bz] - zb) + c_s[j] * (wd[bz] - zbd)
+                force_r[vz] -= pad_v
+                force_r[sz] += pad_v - ballast
+                force_r[bz] += ballast - bottom  # never read where the ballast moves with the deck
             if lateral_rails:
                 pad_l = k_l[j] * (w[vy] - w[sy]) + c_l[j] * (wd[vy] - wd[sy])
                 force_r[vy] -= pad_l
@@ -191,7 +211,7 @@ def _ballasted_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_
 
 @numba.njit(cache=True)
 def integrate3d_track(
-    omega, zeta, propagator, deck_length, lateral, lateral_rails,
+    omega, zeta, propagator, deck_length, lateral, lateral_rails, mirrored,
     mass, k_indptr, k_indices, k_data, c_indptr, c_indices, c_data, gravity,
     ws_offset, ws_dof, b0, r0,
     e, gamma, radius, y0, dy, c_h, k11, k22, k23, k33, mu, curvature,
@@ -204,8 +224,10 @@ def integrate3d_track(
 ):  # fmt: skip
     """Integrate from the given state (modified in place; theta (rows n) the rails' static
     rotations at the start). `lateral_rails` False leaves the rails' lateral rows and the sleepers'
-    lateral row at rest (`track3d.lateral_rails_move`: where no lateral force ever reaches them). Per node j: rail mass reciprocals, fastener k_v, c_v (vertical, one
-    rail), k_l, c_l (lateral, one rail); inverse_support_mass (rows - 4, n): the reciprocal masses
+    lateral row at rest (`track3d.lateral_rails_move`: where no lateral force ever reaches them);
+    `mirrored` integrates the left rail seat's vertical rows alone, the right rail seat's being the
+    same (`crossing3d.sides_mirror`, `track3d.mirrored_seats`), and leaves the right ones as they started. Per node j:
+    rail mass reciprocals, fastener k_v, c_v (vertical, one rail), k_l, c_l (lateral, one rail); inverse_support_mass (rows - 4, n): the reciprocal masses
     of the support rows (0 where a mass moves with the deck); the supports' springs (module
     docstring: k_s, c_s the lowest; k_b, c_b, k_bl, c_bl ballasted only); node_phi (n_on, 4,
     n_modes): the four rail shapes at the deck nodes first .. first + n_on - 1. Returns what
@@ -231,10 +253,13 @@ def integrate3d_track(
     modal, modal_prev, modal_mid = np.zeros(n_m), np.zeros(n_m), np.zeros(n_m)
     rail = np.zeros(4)
     c_h23 = c_h ** (2.0 / 3.0)
-    # the support rows integrated: the sleeper's lateral row (the last) only with the lateral rails
-    support_rows = inverse_support_mass.shape[0] - (1 if ballasted and not lateral_rails else 0)
-    rail_rows = 4 if lateral_rails else 2
-    active = ((0, rail_rows * n), (4 * n, (4 + support_rows) * n))  # the rows integrated
+    active = np.zeros(w.size // n, dtype=np.int64)  # the rows integrated
+    n_active = 0
+    for row in range(w.size // n):
+        if _integrated(row, lateral_rails, mirrored, ballasted):
+            active[n_active] = row
+            n_active += 1
+    active = active[:n_active]
     k_out = 0
     for step in range(n_steps + 1):
         t = step * dt
@@ -244,12 +269,11 @@ def integrate3d_track(
             force_v[i] = gravity[i]
         _csr_force(k_indptr, k_indices, k_data, u, force_v)
         _csr_force(c_indptr, c_indices, c_data, ud, force_v)
-        for a, b in active:  # the rows at rest keep their zero forces
-            for i in range(a, b):
+        for row in active:  # the rows at rest keep their zero forces
+            for i in range(row * n, (row + 1) * n):
                 force_r[i] = 0.0
-        for i in range(rail_rows * n):  # the slab's bending takes no moments
-            moments[i] = 0.0
-        _rail_contact(front, speed, lateral_rails, u, ud, force_v, ws_offset, ws_dof, b0, r0, irr, irr_x0, irr_dx,
+                moments[i] = 0.0  # (read on the rails' rows only)
+        _rail_contact(front, speed, lateral_rails, mirrored, u, ud, force_v, ws_offset, ws_dof, b0, r0, irr, irr_x0, irr_dx,
                       e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature,
                       x0, spacing, n, w, wd, theta, force_r, moments, Q, Y, offset, flange, touching, work, rail)  # fmt: skip
         for wh in range(n_wh):
@@ -259,28 +283,38 @@ def integrate3d_track(
                 lift_count[wh] += 1
         # rail bending, both rails of a direction in one elimination; the slab's where it has EI
         for a in (R_Z_LEFT, R_Y_LEFT):
+            b, EI = a + 1, EI_vertical if a == R_Z_LEFT else EI_lateral
             if a == R_Y_LEFT and not lateral_rails:
                 break
-            b, EI = a + 1, EI_vertical if a == R_Z_LEFT else EI_lateral
+            if a == R_Z_LEFT and mirrored:  # the left rail alone (with the slab's where it bends: one elimination)
+                if ballasted or EI_slab <= 0.0:
+                    beam_forces(w[:n], spacing, EI, reciprocal, upper, moments[:n], theta[:n], work_a, force_r[:n])
+                else:
+                    c, d = SLAB * n, (SLAB + 1) * n
+                    two_beam_forces(w[:n], w[c:d], spacing, EI, EI_slab, reciprocal, upper, moments[:n], no_moments, theta[:n], theta[c:d],
+                                    work_a, work_b, force_r[:n], force_r[c:d])  # fmt: skip
+                continue
             two_beam_forces(w[a * n : (a + 1) * n], w[b * n : (b + 1) * n], spacing, EI, EI, reciprocal, upper,
                             moments[a * n : (a + 1) * n], moments[b * n : (b + 1) * n], theta[a * n : (a + 1) * n], theta[b * n : (b + 1) * n],
                             work_a, work_b, force_r[a * n : (a + 1) * n], force_r[b * n : (b + 1) * n])  # fmt: skip
         if ballasted:
-            _ballasted_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, lateral_rails, k_v, c_v, k_l, c_l,
+            _ballasted_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, lateral_rails, mirrored, k_v, c_v, k_l, c_l,
                                 k_b, c_b, k_s, c_s, k_bl, c_bl, rigid_ballast, n, modal)  # fmt: skip
         else:
-            if EI_slab > 0.0:
+            if EI_slab > 0.0 and not mirrored:  # (mirrored: with the rail's, above)
                 a, b = SLAB * n, (SLAB + 1) * n
                 beam_forces(w[a:b], spacing, EI_slab, reciprocal, upper, no_moments, theta[a:b], work_a, force_r[a:b])
-            _slab_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, lateral_rails, k_v, c_v, k_l, c_l, k_s, c_s, n, modal)
+            _slab_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, lateral_rails, mirrored, k_v, c_v, k_l, c_l, k_s, c_s, n, modal)
         for i in range(n_v):
             udd[i] = force_v[i] / mass[i]
-        for r in range(rail_rows):
-            for j in range(n):
-                wdd[r * n + j] = force_r[r * n + j] * inverse_rail_mass[j]
-        for r in range(support_rows):  # zero where a mass moves with the deck: set from the modes
-            for j in range(n):
-                wdd[(4 + r) * n + j] = force_r[(4 + r) * n + j] * inverse_support_mass[r, j]
+        for row in active:
+            a = row * n
+            if row < 4:
+                for j in range(n):
+                    wdd[a + j] = force_r[a + j] * inverse_rail_mass[j]
+            else:  # zero where a mass moves with the deck: set from the modes
+                for j in range(n):
+                    wdd[a + j] = force_r[a + j] * inverse_support_mass[row - 4, j]
         if step % out_every == 0 and k_out < n_out:
             for m in range(n_m):  # the modal accelerations are output only
                 qdd[m] = modal[m] - 2.0 * zeta[m] * omega[m] * qd[m] - omega[m] * omega[m] * q[m]
@@ -295,7 +329,8 @@ def integrate3d_track(
         midstep_load(modal, modal_prev, modal_mid, step == 0)
         modal_step(q, qd, modal_mid, modal_mid, propagator)
         zhai_step(u, ud, udd, udd_prev, dt, step == 0)
-        for a, b in active:  # the others stay at rest, zero
+        for row in active:  # the others stay as they started
+            a, b = row * n, (row + 1) * n
             zhai_step(w[a:b], wd[a:b], wdd[a:b], wdd_prev[a:b], dt, step == 0)
     return (t_out[:k_out], q_out[:, :k_out], y_out[:, :k_out], off_out[:, :k_out], dv_out[:, :k_out], av_out[:, :k_out],
             dl_out[:, :k_out], al_out[:, :k_out], ch_out[:, :k_out], flange_count, lift_count)  # fmt: skip

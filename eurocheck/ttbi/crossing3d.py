@@ -270,6 +270,23 @@ def time_step_3d(vehicle: Vehicle3D, contact: ContactTables, speed: float, Q0: n
     return min(dt, DAMPING_FRACTION / rate) if rate > 0 else dt
 
 
+def sides_mirror(bridge: Bridge3D, vehicle: Vehicle3D, contact: ContactTables, irr: np.ndarray, curvature: float) -> bool:
+    """Whether every right wheel meets exactly what its left wheel meets, so that the kernels may
+    give it the left wheel's contact: both sides' contact tables equal, every contact angle zero
+    (no lateral force, and no spin on straight track), no lateral, roll or yaw freedom of a
+    wheelset (a roll moment would differ in sign), both rails' irregularities equal, the deck's
+    vertical shapes at both rails equal and no lateral ones. The vertical-plane vehicle on flat
+    treads (`from_vertical`, `flat_contact`) on a bridge without torsion: the vertical-plane
+    model, at its cost. The numbers are those of computing both sides."""
+    c = contact
+    tables = all(np.array_equal(a[0], a[1], equal_nan=True) for a in (c.e, c.gamma, c.radius, c.c_h, c.k11, c.k22, c.k23, c.k33))
+    flat = not np.any(c.gamma[~np.isnan(c.e)])
+    freedoms = bool(np.any(vehicle.wheelset_dofs[:, [0, 2, 3]] >= 0))
+    rails = np.array_equal(irr[_kernel3d.Z_LEFT], irr[_kernel3d.Z_RIGHT]) and np.array_equal(irr[_kernel3d.Y_LEFT], irr[_kernel3d.Y_RIGHT])
+    deck = not bridge.lateral and np.array_equal(bridge.coefficients[0], bridge.coefficients[1])
+    return bool(tables and flat and not freedoms and rails and deck and curvature == 0.0)
+
+
 def _channels(channels) -> tuple[np.ndarray, np.ndarray]:
     width = max([len(c) for c in channels] + [1])
     dofs = np.full((len(channels), width), -1, dtype=np.int64)
@@ -358,6 +375,7 @@ def crossing3d(
     with deferred_interrupts():  # a Ctrl-C inside compiled code can crash the process
         out = _kernel3d.integrate3d(
             bridge.omega, bridge.zeta, propagator, bridge.xb, np.ascontiguousarray(bridge.coefficients), float(bridge.deck_length), bool(bridge.lateral),
+            sides_mirror(bridge, vehicle, contact, irr, curvature),
             vehicle.mass.astype(float), K.indptr.astype(np.int64), K.indices.astype(np.int64), K.data.astype(float), C.indptr.astype(np.int64), C.indices.astype(np.int64), C.data.astype(float), np.asarray(gravity, dtype=float),
             vehicle.wheelset_offsets.astype(float), np.ascontiguousarray(vehicle.wheelset_dofs, dtype=np.int64), vehicle.b0.astype(float), vehicle.r0.astype(float),
             c.e, c.gamma, c.radius, float(c.y0), float(c.dy), c.c_h, c.k11, c.k22, c.k23, c.k33, float(c.mu), curvature,
@@ -414,15 +432,19 @@ def _crossing_on_track(bridge, vehicle, contact, speed, points, irregularities, 
     point_l = 0.5 * (_point_shapes(bridge, points, 2) + _point_shapes(bridge, points, 3))
     propagator = _kernel.modal_propagator(bridge.omega, bridge.zeta, dt)
     c = contact
+    irr = irregularities.arrays()
+    lateral_rails = track3d.lateral_rails_move(track, bridge, vehicle, contact, curvature, w, np.zeros_like(w), theta)
+    mirrored = not lateral_rails and sides_mirror(bridge, vehicle, contact, irr, curvature)
+    if mirrored:
+        w, theta = track3d.mirrored_seats(track, w), track3d.mirrored_seats(track, theta)
     wd = -speed * theta if moving_start else np.zeros_like(w)
-    lateral_rails = track3d.lateral_rails_move(track, bridge, vehicle, contact, curvature, w, wd, theta)
     with deferred_interrupts():  # a Ctrl-C inside compiled code can crash the process
         out = _track_kernel3d.integrate3d_track(
-            bridge.omega, bridge.zeta, propagator, float(bridge.deck_length), bool(bridge.lateral), lateral_rails,
+            bridge.omega, bridge.zeta, propagator, float(bridge.deck_length), bool(bridge.lateral), lateral_rails, mirrored,
             vehicle.mass.astype(float), K.indptr.astype(np.int64), K.indices.astype(np.int64), K.data.astype(float), C.indptr.astype(np.int64), C.indices.astype(np.int64), C.data.astype(float), np.asarray(gravity, dtype=float),
             vehicle.wheelset_offsets.astype(float), np.ascontiguousarray(vehicle.wheelset_dofs, dtype=np.int64), vehicle.b0.astype(float), vehicle.r0.astype(float),
             c.e, c.gamma, c.radius, float(c.y0), float(c.dy), c.c_h, c.k11, c.k22, c.k23, c.k33, float(c.mu), curvature,
-            irregularities.arrays(), float(irregularities.x0), float(irregularities.dx),
+            irr, float(irregularities.x0), float(irregularities.dx),
             float(speed), x_front0, dt, n_steps, stride,
             point_v, point_l, channels[0], channels[1],
             *track3d.kernel_arguments(track, bridge),

@@ -355,6 +355,19 @@ def lateral_rails_move(track: Track3D, bridge, vehicle, contact, curvature: floa
     return not still
 
 
+def mirrored_seats(track: Track3D, state: np.ndarray) -> np.ndarray:
+    """`state` (rows x n) with the left and right rail seats' vertical rows (the rails, and on
+    ballast the sleeper halves and ballast blocks) both set to their mean: under loads that
+    `crossing3d.sides_mirror` finds equal on both sides the two seats' exact static state is the
+    same, and the sparse solve's differ by round-off (about 1e-15 of the deflection). The kernel
+    then integrates the left seat alone."""
+    pairs = [(R_Z_LEFT, R_Z_RIGHT)] + ([(SLEEPER_LEFT, SLEEPER_RIGHT), (BALLAST_LEFT, BALLAST_RIGHT)] if track.ballasted else [])
+    rows = np.array(state, dtype=float).reshape(-1, track.n)
+    for left, right in pairs:
+        rows[left] = rows[right] = 0.5 * (rows[left] + rows[right])
+    return rows.ravel()
+
+
 def reciprocal(mass: np.ndarray) -> np.ndarray:
     """1 / mass, zero where there is none (the kernel multiplies)."""
     return np.where(mass > 0.0, 1.0 / np.maximum(mass, 1e-300), 0.0)
