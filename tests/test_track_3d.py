@@ -11,7 +11,7 @@ import pytest
 
 from eurocheck.bridges.build import build_bridge
 from eurocheck.config.loader import load
-from eurocheck.ttbi.crossing3d import Curve, crossing3d, flat_contact
+from eurocheck.ttbi.crossing3d import Curve, conical_contact, crossing3d, flat_contact, from_vertical
 from eurocheck.ttbi.errors3d import TTBI3DError
 from eurocheck.ttbi.model3d import WheelRailSpec, setup_3d
 from eurocheck.ttbi.outcome3d import crossing_maxima_3d
@@ -106,13 +106,24 @@ def test_track_alone_reproduces_the_vertical_plane_track_model(case):
     assert np.ptp(reference.wheel_forces[0]) > 0.01 * reference.wheel_forces[0, 0]  # the start transient both share
 
 
+#: every sampled output of a Crossing3DResult, and the per-wheel step counts
+OUTPUTS = ("Q", "Y", "wheelset_offset", "deck_vertical", "deck_vertical_acceleration", "deck_lateral", "deck_lateral_acceleration",
+           "carbody_vertical", "carbody_lateral", "flange_steps", "lift_off_steps")  # fmt: skip
+
+
+def assert_same_bits(a, b) -> None:
+    for name in OUTPUTS:
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+
+
 @pytest.mark.parametrize("model", [ballastless_d51(), ballasted_zhai()], ids=["ballastless", "ballasted"])
 def test_lateral_rows_left_at_rest_change_no_number(case, model, monkeypatch):
-    """Where no lateral force can reach the rails (the vertical-plane train on flat treads, the
-    bridge's vertical shapes alone), the kernel leaves the rails' and the sleepers' lateral rows
-    at rest (track3d.lateral_rails_move): the wheel loads and the deck equal, to the last bit,
-    those of the run that integrates every row. S1002 treads (contact angles) and the bridge's
-    lateral shapes each need the lateral rows."""
+    """Where no lateral force can reach the rails (the 3D HSLM-A3 on flat treads without creep,
+    the bridge's vertical shapes alone), the kernel leaves the rails' and the sleepers' lateral
+    rows at rest (track3d.lateral_rails_move): every output equals, to the last bit, that of the
+    run that integrates every row. S1002 treads (contact angles) and the bridge's lateral shapes
+    each need the lateral rows; the vertical-plane train on a cone of conicity 0 with creep
+    (nothing to creep sideways with) does not."""
     c, bridge, train = case
     setup = setup_3d(train, bridge, WheelRailSpec(), None, c.output_points, APPROACH)
     assert setup.bridge.lateral
@@ -131,29 +142,32 @@ def test_lateral_rows_left_at_rest_change_no_number(case, model, monkeypatch):
     monkeypatch.setattr(track3d, "lateral_rails_move", lambda *args: True)
     every_row = run()
     assert chosen == [False]
-    for a, b in ((at_rest.Q, every_row.Q), (at_rest.deck_vertical_acceleration, every_row.deck_vertical_acceleration), (at_rest.carbody_vertical, every_row.carbody_vertical)):
-        assert np.array_equal(a, b)
+    assert_same_bits(at_rest, every_row)
     assert np.ptp(at_rest.Q[0]) > 0.01 * at_rest.Q[0, 0]  # the start transient: something to compare
     monkeypatch.setattr(track3d, "lateral_rails_move", spy)
     crossing3d(setup.bridge, setup.vehicle, setup.contact, STABLE_SPEED, setup.points, None, approach=APPROACH, duration=0.001, track=model)
     with_lateral_deck = dataclasses.replace(setup.bridge, lateral=True)
     crossing3d(with_lateral_deck, setup.vehicle, flat, SPEED, setup.points, None, approach=APPROACH, duration=0.001, track=model)
-    assert chosen[1:] == [True, True]
+    level_cone = conical_contact(0.0, 0.43, 0.5 * hertz_constant(0.43), 1e7, 1e7)
+    crossing3d(setup.bridge, from_vertical(train, 0.75, 0.43), level_cone, SPEED, setup.points, None, approach=APPROACH, duration=0.001, track=model)
+    assert chosen[1:] == [True, True, False]
 
 
-@pytest.mark.parametrize("model", [None, ballastless_d51(), ballasted_zhai()], ids=["rigid-rails", "ballastless", "ballasted"])
-def test_mirrored_sides_integrate_one_rail_seat_for_the_same_numbers(case, model, monkeypatch):
+@pytest.mark.parametrize("model, moving", [(None, False), (ballastless_d51(), False), (ballastless_d51(), True), (ballasted_zhai(), False)],
+                         ids=["rigid-rails", "ballastless", "ballastless-moving-start", "ballasted"])  # fmt: skip
+def test_mirrored_sides_integrate_one_rail_seat_for_the_same_numbers(case, model, moving, monkeypatch):
     """The vertical-plane train on flat treads (crossing3d.from_vertical, flat_contact), the same
     level profile under both rails, the bridge's vertical shapes alone: every right wheel meets
     what its left wheel meets (crossing3d.sides_mirror), so the kernels take the left wheel's
-    contact for it and, on the track, integrate the left rail seat alone. Wheel loads, deck and
-    carbody equal those of computing both sides: to the last bit on rigid rails and on ballast,
-    within 1e-12 on the slab track, whose static start differs between the rails by the sparse
-    solve's round-off (track3d.mirrored_seats takes their mean). A profile on one rail alone does
-    not mirror. (The D5.1 25 m bridge as a beam without torsion, seed 002 Table 1.)"""
+    contact for it and, on the track, integrate the left rail seat alone. Every output equals, to
+    the last bit, that of the kernels computing both sides from the same start (the two rail
+    seats' mean, track3d.mirrored_seats: the sparse static solve's differ by round-off), on
+    rigid rails, the slab track and ballast, with the track started at rest and moving. A profile
+    on one rail alone does not mirror. (The D5.1 25 m bridge as a beam without torsion, seed 002 Table 1.)"""
     from eurocheck.bridges.continuous import Section, continuous_bridge
+    from eurocheck.ttbi import _kernel3d, _track_kernel3d
     from eurocheck.ttbi import crossing3d as module
-    from eurocheck.ttbi.crossing3d import Bridge3D, RailIrregularities, from_vertical
+    from eurocheck.ttbi.crossing3d import Bridge3D, RailIrregularities
 
     _, _, train = case
     deck = Bridge3D.from_modal(continuous_bridge((25.0,), (Section(0.0, 25.0, 152e9, 33_100.0),), 0.01, n_modes=3))  # D5.1 Table 1, no torsion
@@ -171,21 +185,25 @@ def test_mirrored_sides_integrate_one_rail_seat_for_the_same_numbers(case, model
 
     def run(z_right=level):
         rails = RailIrregularities(float(x[0]), 0.25, level, z_right, zero, zero)
-        on_track = {} if model is None else {"track": model, "track_moving_start": False}
+        on_track = {} if model is None else {"track": model, "track_moving_start": moving}
         return crossing3d(deck, vehicle, flat, SPEED, [12.5], rails, approach=5.0, duration=0.3, out_every=1, **on_track)
 
     monkeypatch.setattr(module, "sides_mirror", spy)
     one_seat = run()
     one_rail_profile = run(zero)
-    monkeypatch.setattr(module, "sides_mirror", lambda *args: False)
+    # the same start, the kernels told to compute both sides (the flag: after lateral_rails, or after lateral on rigid rails)
+    kernel_module, name, flag = (_kernel3d, "integrate3d", 7) if model is None else (_track_kernel3d, "integrate3d_track", 6)
+    kernel = getattr(kernel_module, name)
+    told = []
+
+    def both_sides(*args):
+        told.append(args[flag])
+        return kernel(*args[:flag], False, *args[flag + 1 :])
+
+    monkeypatch.setattr(kernel_module, name, both_sides)
     both = run()
-    assert chosen == [True, False]
-    exact = model is None or model.ballasted
-    for a, b in ((one_seat.Q, both.Q), (one_seat.deck_vertical_acceleration, both.deck_vertical_acceleration), (one_seat.carbody_vertical, both.carbody_vertical)):
-        if exact:
-            assert np.array_equal(a, b)
-        else:
-            assert np.abs(a - b).max() <= 1e-12 * np.abs(b).max()
+    assert chosen == [True, False, True] and told == [True]
+    assert_same_bits(one_seat, both)
     assert np.abs(one_seat.deck_vertical_acceleration).max() > 0.1  # the train is on the deck
     assert np.abs(one_rail_profile.Q[0] - one_rail_profile.Q[1]).max() > 1e-3 * one_rail_profile.Q[0].max()  # the sides differ there
 

@@ -237,7 +237,8 @@ def _contact_forces(front, speed, lateral, mirrored, q, qd, u, ud, force_v, ws_o
     """Every wheel's contact forces: onto the vehicle DOFs (force_v), Q and Y per wheel, each
     wheelset's offset from the track centre, flags of flange contact and of any contact.
     `mirrored`: each right wheel meets exactly what its left wheel meets (`crossing3d.sides_mirror`)
-    and takes the left wheel's contact."""
+    and takes the left wheel's contact, roll and yaw moments included, whose sign would differ:
+    only for wheelsets without roll and yaw DOFs."""
     for j in range(ws_offset.size):
         x = front - ws_offset[j]
         dof_y, dof_z, dof_roll, dof_yaw = ws_dof[j, 0], ws_dof[j, 1], ws_dof[j, 2], ws_dof[j, 3]

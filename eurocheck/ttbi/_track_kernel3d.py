@@ -143,7 +143,7 @@ def _slab_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, 
         slab = SLAB * n + j
         for i in range(2):
             vz, vy = (R_Z_LEFT + i) * n + j, (R_Y_LEFT + i) * n + j
-            if not (mirrored and i == 1):
+            if not (mirrored and i == 1):  # else pad_v is still the left rail's, at this node
                 zb, zbd = (base[i, j], base_rate[i, j]) if on else (w[slab], wd[slab])
                 pad_v = k_v[j] * (w[vz] - zb) + c_v[j] * (wd[vz] - zbd)
                 force_r[vz] -= pad_v
@@ -181,7 +181,7 @@ def _ballasted_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_
         for i in range(2):
             vz, vy = (R_Z_LEFT + i) * n + j, (R_Y_LEFT + i) * n + j
             sz, bz = (SLEEPER_LEFT + i) * n + j, (BALLAST_LEFT + i) * n + j
-            if not (mirrored and i == 1):
+            if not (mirrored and i == 1):  # else pad_v, ballast, bottom are still the left seat's, at this node
                 pad_v = k_v[j] * (w[vz] - w[sz]) + c_v[j] * (wd[vz] - wd[sz])
                 ballast = k_b[j] * (w[sz] - w[bz]) + c_b[j] * (wd[sz] - wd[bz])
                 zb, zbd = (base[i, j], base_rate[i, j]) if on else (0.0, 0.0)
@@ -224,9 +224,12 @@ def integrate3d_track(
 ):  # fmt: skip
     """Integrate from the given state (modified in place; theta (rows n) the rails' static
     rotations at the start). `lateral_rails` False leaves the rails' lateral rows and the sleepers'
-    lateral row at rest (`track3d.lateral_rails_move`: where no lateral force ever reaches them);
+    lateral row at rest (`track3d.lateral_rails_move`: where no lateral force ever reaches them;
+    only with `lateral` False, for it drops the lateral fasteners' load on the deck);
     `mirrored` integrates the left rail seat's vertical rows alone, the right rail seat's being the
-    same (`crossing3d.sides_mirror`, `track3d.mirrored_seats`), and leaves the right ones as they started. Per node j:
+    same (`crossing3d.sides_mirror`, `track3d.mirrored_seats`), and leaves the right ones as they
+    started (only with `lateral_rails` False and wheelsets without roll and yaw DOFs: the right
+    wheel takes the left wheel's contact, `_kernel3d._contact_forces`). Per node j:
     rail mass reciprocals, fastener k_v, c_v (vertical, one rail), k_l, c_l (lateral, one rail); inverse_support_mass (rows - 4, n): the reciprocal masses
     of the support rows (0 where a mass moves with the deck); the supports' springs (module
     docstring: k_s, c_s the lowest; k_b, c_b, k_bl, c_bl ballasted only); node_phi (n_on, 4,

@@ -274,10 +274,12 @@ def sides_mirror(bridge: Bridge3D, vehicle: Vehicle3D, contact: ContactTables, i
     """Whether every right wheel meets exactly what its left wheel meets, so that the kernels may
     give it the left wheel's contact: both sides' contact tables equal, every contact angle zero
     (no lateral force, and no spin on straight track), no lateral, roll or yaw freedom of a
-    wheelset (a roll moment would differ in sign), both rails' irregularities equal, the deck's
-    vertical shapes at both rails equal and no lateral ones. The vertical-plane vehicle on flat
-    treads (`from_vertical`, `flat_contact`) on a bridge without torsion: the vertical-plane
-    model, at its cost. The numbers are those of computing both sides."""
+    wheelset (the copied roll moment s F_z - r F_y and yaw moment -s F_x - M_sp cos gamma have
+    the other sign on the right wheel: no DOF may take them), both rails' irregularities equal,
+    the deck's vertical shapes at both rails equal and no lateral ones. The vertical-plane
+    vehicle on flat treads (`from_vertical`, `flat_contact`) on a bridge without torsion. On
+    rigid rails the numbers are those of computing both sides; on the track, those of computing
+    both sides from the two rail seats' mean start (`track3d.mirrored_seats`)."""
     c = contact
     tables = all(np.array_equal(a[0], a[1], equal_nan=True) for a in (c.e, c.gamma, c.radius, c.c_h, c.k11, c.k22, c.k23, c.k33))
     flat = not np.any(c.gamma[~np.isnan(c.e)])
@@ -433,11 +435,12 @@ def _crossing_on_track(bridge, vehicle, contact, speed, points, irregularities, 
     propagator = _kernel.modal_propagator(bridge.omega, bridge.zeta, dt)
     c = contact
     irr = irregularities.arrays()
-    lateral_rails = track3d.lateral_rails_move(track, bridge, vehicle, contact, curvature, w, np.zeros_like(w), theta)
+    start_rate = lambda: -speed * theta if moving_start else np.zeros_like(w)  # noqa: E731
+    lateral_rails = track3d.lateral_rails_move(track, bridge, vehicle, contact, curvature, w, start_rate(), theta)
     mirrored = not lateral_rails and sides_mirror(bridge, vehicle, contact, irr, curvature)
     if mirrored:
         w, theta = track3d.mirrored_seats(track, w), track3d.mirrored_seats(track, theta)
-    wd = -speed * theta if moving_start else np.zeros_like(w)
+    wd = start_rate()
     with deferred_interrupts():  # a Ctrl-C inside compiled code can crash the process
         out = _track_kernel3d.integrate3d_track(
             bridge.omega, bridge.zeta, propagator, float(bridge.deck_length), bool(bridge.lateral), lateral_rails, mirrored,
