@@ -229,9 +229,10 @@ def integrate3d_track(
     `mirrored` integrates the left rail seat's vertical rows alone, the right rail seat's being the
     same (`crossing3d.sides_mirror`, `track3d.mirrored_seats`), and leaves the right ones as they
     started (only with `lateral_rails` False and wheelsets without roll and yaw DOFs: the right
-    wheel takes the left wheel's contact, `_kernel3d._contact_forces`). Per node j:
-    rail mass reciprocals, fastener k_v, c_v (vertical, one rail), k_l, c_l (lateral, one rail); inverse_support_mass (rows - 4, n): the reciprocal masses
-    of the support rows (0 where a mass moves with the deck); the supports' springs (module
+    wheel takes the left wheel's contact, `_kernel3d._contact_forces`). Per node j: rail mass
+    reciprocals, fastener k_v, c_v (vertical, one rail), k_l, c_l (lateral, one rail);
+    inverse_support_mass (rows - 4, n): the reciprocal masses of the support rows (0 where a mass
+    moves with the deck); the supports' springs (module
     docstring: k_s, c_s the lowest; k_b, c_b, k_bl, c_bl ballasted only); node_phi (n_on, 4,
     n_modes): the four rail shapes at the deck nodes first .. first + n_on - 1. Returns what
     `_kernel3d.integrate3d` returns."""
