@@ -60,6 +60,46 @@ def _integrated(row, lateral_rails, mirrored, ballasted):
 
 
 @callee
+def _bending(w, theta, moments, force_r, n, spacing, EI_vertical, EI_lateral, EI_slab, ballasted, lateral_rails, mirrored,
+             reciprocal, upper, no_moments, work_a, work_b):  # fmt: skip
+    """Rail bending, both rails of a direction in one elimination (the lateral ones where
+    `lateral_rails`; `mirrored`: the left rail alone); the slab's where it has EI, with the left
+    rail's in one elimination where `mirrored`."""
+    v0, v1, v2 = R_Z_LEFT * n, R_Z_RIGHT * n, (R_Z_RIGHT + 1) * n
+    slab0, slab1 = SLAB * n, (SLAB + 1) * n
+    slab_bends = not ballasted and EI_slab > 0.0
+    if mirrored and slab_bends:
+        two_beam_forces(w[v0:v1], w[slab0:slab1], spacing, EI_vertical, EI_slab, reciprocal, upper, moments[v0:v1], no_moments, theta[v0:v1],
+                        theta[slab0:slab1], work_a, work_b, force_r[v0:v1], force_r[slab0:slab1])  # fmt: skip
+        slab_bends = False
+    elif mirrored:
+        beam_forces(w[v0:v1], spacing, EI_vertical, reciprocal, upper, moments[v0:v1], theta[v0:v1], work_a, force_r[v0:v1])
+    else:
+        two_beam_forces(w[v0:v1], w[v1:v2], spacing, EI_vertical, EI_vertical, reciprocal, upper, moments[v0:v1], moments[v1:v2],
+                        theta[v0:v1], theta[v1:v2], work_a, work_b, force_r[v0:v1], force_r[v1:v2])  # fmt: skip
+    if lateral_rails:
+        l0, l1, l2 = R_Y_LEFT * n, R_Y_RIGHT * n, (R_Y_RIGHT + 1) * n
+        two_beam_forces(w[l0:l1], w[l1:l2], spacing, EI_lateral, EI_lateral, reciprocal, upper, moments[l0:l1], moments[l1:l2],
+                        theta[l0:l1], theta[l1:l2], work_a, work_b, force_r[l0:l1], force_r[l1:l2])  # fmt: skip
+    if slab_bends:
+        beam_forces(w[slab0:slab1], spacing, EI_slab, reciprocal, upper, no_moments, theta[slab0:slab1], work_a, force_r[slab0:slab1])
+
+
+@callee
+def _row_accelerations(active, n, force_r, inverse_rail_mass, inverse_support_mass, wdd):
+    """wdd = force_r / mass on the rows integrated (the support rows' reciprocal masses are zero
+    where a mass moves with the deck: set from the modes)."""
+    for row in active:
+        a = row * n
+        if row < 4:
+            for j in range(n):
+                wdd[a + j] = force_r[a + j] * inverse_rail_mass[j]
+        else:
+            for j in range(n):
+                wdd[a + j] = force_r[a + j] * inverse_support_mass[row - 4, j]
+
+
+@callee
 def _deck_bases(q, qd, node_phi, first, lateral, ballasted, rigid_ballast, base, base_rate, w, wd, n):
     """The deck under the rails at the deck nodes first .. first + n_on - 1 (base (4, n)); the
     slab's deck nodes set to the mean of the two rails' vertical displacements, or the ballast
@@ -285,40 +325,16 @@ def integrate3d_track(
                 flange_count[wh] += 1
             if touching[wh] == 0.0:
                 lift_count[wh] += 1
-        # rail bending, both rails of a direction in one elimination; the slab's where it has EI
-        for a in (R_Z_LEFT, R_Y_LEFT):
-            b, EI = a + 1, EI_vertical if a == R_Z_LEFT else EI_lateral
-            if a == R_Y_LEFT and not lateral_rails:
-                break
-            if a == R_Z_LEFT and mirrored:  # the left rail alone (with the slab's where it bends: one elimination)
-                if ballasted or EI_slab <= 0.0:
-                    beam_forces(w[:n], spacing, EI, reciprocal, upper, moments[:n], theta[:n], work_a, force_r[:n])
-                else:
-                    c, d = SLAB * n, (SLAB + 1) * n
-                    two_beam_forces(w[:n], w[c:d], spacing, EI, EI_slab, reciprocal, upper, moments[:n], no_moments, theta[:n], theta[c:d],
-                                    work_a, work_b, force_r[:n], force_r[c:d])  # fmt: skip
-                continue
-            two_beam_forces(w[a * n : (a + 1) * n], w[b * n : (b + 1) * n], spacing, EI, EI, reciprocal, upper,
-                            moments[a * n : (a + 1) * n], moments[b * n : (b + 1) * n], theta[a * n : (a + 1) * n], theta[b * n : (b + 1) * n],
-                            work_a, work_b, force_r[a * n : (a + 1) * n], force_r[b * n : (b + 1) * n])  # fmt: skip
+        _bending(w, theta, moments, force_r, n, spacing, EI_vertical, EI_lateral, EI_slab, ballasted, lateral_rails, mirrored,
+                 reciprocal, upper, no_moments, work_a, work_b)  # fmt: skip
         if ballasted:
             _ballasted_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, lateral_rails, mirrored, k_v, c_v, k_l, c_l,
                                 k_b, c_b, k_s, c_s, k_bl, c_bl, rigid_ballast, n, modal)  # fmt: skip
         else:
-            if EI_slab > 0.0 and not mirrored:  # (mirrored: with the rail's, above)
-                a, b = SLAB * n, (SLAB + 1) * n
-                beam_forces(w[a:b], spacing, EI_slab, reciprocal, upper, no_moments, theta[a:b], work_a, force_r[a:b])
             _slab_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, lateral_rails, mirrored, k_v, c_v, k_l, c_l, k_s, c_s, n, modal)
         for i in range(n_v):
             udd[i] = force_v[i] / mass[i]
-        for row in active:
-            a = row * n
-            if row < 4:
-                for j in range(n):
-                    wdd[a + j] = force_r[a + j] * inverse_rail_mass[j]
-            else:  # zero where a mass moves with the deck: set from the modes
-                for j in range(n):
-                    wdd[a + j] = force_r[a + j] * inverse_support_mass[row - 4, j]
+        _row_accelerations(active, n, force_r, inverse_rail_mass, inverse_support_mass, wdd)
         if step % out_every == 0 and k_out < n_out:
             for m in range(n_m):  # the modal accelerations are output only
                 qdd[m] = modal[m] - 2.0 * zeta[m] * omega[m] * qd[m] - omega[m] * omega[m] * q[m]
