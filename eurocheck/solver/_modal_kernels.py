@@ -68,14 +68,39 @@ def _particular(f0, f1, f2, f3, sigma, omega2):
 
 
 @_inlined
-def _split(times, dt):
-    whole = np.empty(times.size, dtype=np.int64)
-    rest = np.empty(times.size)
-    for i in range(times.size):
-        w = math.floor(times[i] / dt)
+def _split(distances, speed, dt):
+    """The times distances / speed, each as whole samples and a remainder in [0, dt)."""
+    whole = np.empty(distances.size, dtype=np.int64)
+    rest = np.empty(distances.size)
+    for i in range(distances.size):
+        t = distances[i] / speed  # a loop, not an array expression: those cost numba seconds to compile
+        w = math.floor(t / dt)
         whole[i] = w
-        rest[i] = times[i] - w * dt
+        rest[i] = t - w * dt
     return whole, rest
+
+
+@_inlined
+def _largest(values):
+    """max(values) of a non-empty array, as a loop: numba's np.max took 0.8 s to compile."""
+    out = values[0]
+    for i in range(1, values.size):
+        out = max(out, values[i])
+    return out
+
+
+@_inlined
+def _first_events(event_sample, n_first):
+    """first[n] = the first event e with event_sample[e] >= n, n = 0 ... n_first - 1, of the sorted
+    event_sample: np.searchsorted(event_sample, np.arange(n_first)) as a merge (numba's
+    searchsorted and arange took 1.1 s to compile)."""
+    first = np.empty(n_first, dtype=np.int64)
+    e = 0
+    for n in range(n_first):
+        while e < event_sample.size and event_sample[e] < n:
+            e += 1
+        first[n] = e
+    return first
 
 
 @_callee
@@ -86,8 +111,8 @@ def speed_setup(speed, dt, breakpoints, offsets, event_break, event_axle, pole):
     time minus t_e), and zb[m, j] = exp(-pole r_j), za[m, k] = exp(-pole r_k), zc[m, c] =
     exp(pole c dt), so that exp(pole tau_e) = zc[m, lag_e] zb[m, j] za[m, k].
     """
-    whole_b, rest_b = _split(breakpoints / speed, dt)
-    whole_a, rest_a = _split(offsets / speed, dt)
+    whole_b, rest_b = _split(breakpoints, speed, dt)
+    whole_a, rest_a = _split(offsets, speed, dt)
     n_events = event_break.size
     sample = np.empty(n_events, dtype=np.int64)
     lag = np.empty(n_events, dtype=np.int64)
@@ -520,7 +545,7 @@ def sweep_kernel(rows, speeds, breakpoints, offsets, loads, event_break, event_a
     one period at a time while `tail_bound` exceeds a maximum, at most max_tail_periods times:
     `complete` is False where that was not enough. poles, powers and back are `poles` of the modes.
     nogil: the caller runs chunks of rows on threads (numba's parallel=True took 6 s more to compile)."""
-    last_position = breakpoints[-1] + offsets.max()
+    last_position = breakpoints[-1] + _largest(offsets)
     tail_samples = int(math.ceil(period / dt))
     for i in rows:
         complete[i] = _one_speed(speeds[i], breakpoints, offsets, loads, event_break, event_axle, jumps, kink, omega, zeta, phi, dt, period, margin, max_tail_periods, poles, powers, back, last_position, tail_samples, dmax[i], dtime[i], amax[i], atime[i])
@@ -546,7 +571,7 @@ def _one_speed(v, breakpoints, offsets, loads, event_break, event_axle, jumps, k
     unit_p, unit_w = unit_deposits(jumps, v, omega, zeta, zb)
     n_samples = int(math.ceil((last_position / v + period) / dt)) + 2
     state = grid_scan(event_break, event_axle, sample, lag, tau, n_samples, loads, poles, dt, unit_p, unit_w, za, zc)
-    first_event = np.searchsorted(sample, np.arange(n_samples + 2))
+    first_event = _first_events(sample, n_samples + 2)
     work = scratch(n_samples)
     t_start = 0.0
     stamp = 0
@@ -593,7 +618,7 @@ def history_kernel(speed, breakpoints, offsets, loads, event_break, event_axle, 
     poles and powers from `poles`."""
     sample, lag, tau, zb, za, zc = speed_setup(speed, dt, breakpoints, offsets, event_break, event_axle, poles)
     unit_p, unit_w = unit_deposits(jumps, speed, omega, zeta, zb)
-    n_samples = int(math.ceil(((breakpoints[-1] + offsets.max()) / speed + period) / dt)) + 2
+    n_samples = int(math.ceil(((breakpoints[-1] + _largest(offsets)) / speed + period) / dt)) + 2
     state = grid_scan(event_break, event_axle, sample, lag, tau, n_samples, loads, poles, dt, unit_p, unit_w, za, zc)
     n_points = phi.shape[0]
     displacement = np.empty((n_points, n_samples))
