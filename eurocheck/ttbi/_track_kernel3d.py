@@ -171,38 +171,60 @@ def _rail_contact(front, speed, lateral_rails, mirrored, u, ud, force_v, ws_offs
 
 
 @callee
-def _slab_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, lateral_rails, mirrored, k_v, c_v, k_l, c_l, k_s, c_s, n, modal):
+def _slab_supports(w, wd, force_r, base, base_rate, first, node_phi, lateral, lateral_rails, mirrored, k_v, c_v, k_l, c_l, k_s, c_s, n, modal, pad):
     """Ballastless: fastener forces on the rails (the lateral ones where `lateral_rails`) and,
     off the deck, on the slab (and the subgrade under it); on the deck the fasteners' forces are
     the modal load (modal, zeroed here). `mirrored`: the right rail's vertical fastener force is
-    the left's (the right rail is not integrated)."""
+    the left's (the right rail is not integrated). pad (4, n): the fastener forces (vertical
+    left, right, lateral left, right), work space.
+
+    Level by level, in loops without branches over the nodes before the deck, on it (first ..
+    first + n_on - 1) and after it: the same sums, in the same order, as node by node."""
+    last = first + node_phi.shape[0]
+    slab = SLAB * n
+    for i in range(1 if mirrored else 2):
+        vz = (R_Z_LEFT + i) * n
+        for j in range(first):
+            pad[i, j] = k_v[j] * (w[vz + j] - w[slab + j]) + c_v[j] * (wd[vz + j] - wd[slab + j])
+        for j in range(first, last):
+            pad[i, j] = k_v[j] * (w[vz + j] - base[i, j]) + c_v[j] * (wd[vz + j] - base_rate[i, j])
+        for j in range(last, n):
+            pad[i, j] = k_v[j] * (w[vz + j] - w[slab + j]) + c_v[j] * (wd[vz + j] - wd[slab + j])
+        for j in range(n):
+            force_r[vz + j] -= pad[i, j]
+    right = 0 if mirrored else 1
+    if lateral_rails:
+        for i in range(2):
+            vy = (R_Y_LEFT + i) * n
+            lo, hi = (first, last) if lateral else (first, first)  # the fasteners on the deck, or on rigid ground
+            for j in range(lo):
+                pad[2 + i, j] = k_l[j] * (w[vy + j] - 0.0) + c_l[j] * (wd[vy + j] - 0.0)
+            for j in range(lo, hi):
+                pad[2 + i, j] = k_l[j] * (w[vy + j] - base[2 + i, j]) + c_l[j] * (wd[vy + j] - base_rate[2 + i, j])
+            for j in range(hi, n):
+                pad[2 + i, j] = k_l[j] * (w[vy + j] - 0.0) + c_l[j] * (wd[vy + j] - 0.0)
+            for j in range(n):
+                force_r[vy + j] -= pad[2 + i, j]
+    for j in range(first):
+        force_r[slab + j] += pad[0, j]
+        force_r[slab + j] += pad[right, j]
+        force_r[slab + j] -= k_s[j] * w[slab + j] + c_s[j] * wd[slab + j]
+    for j in range(last, n):
+        force_r[slab + j] += pad[0, j]
+        force_r[slab + j] += pad[right, j]
+        force_r[slab + j] -= k_s[j] * w[slab + j] + c_s[j] * wd[slab + j]
     for m in range(modal.size):
         modal[m] = 0.0
-    for j in range(n):
-        on = on_bridge[j]
-        slab = SLAB * n + j
+    lateral_load = lateral_rails and lateral
+    for j in range(first, last):
+        phi = node_phi[j - first]
         for i in range(2):
-            vz, vy = (R_Z_LEFT + i) * n + j, (R_Y_LEFT + i) * n + j
-            if not (mirrored and i == 1):  # else pad_v is still the left rail's, at this node
-                zb, zbd = (base[i, j], base_rate[i, j]) if on else (w[slab], wd[slab])
-                pad_v = k_v[j] * (w[vz] - zb) + c_v[j] * (wd[vz] - zbd)
-                force_r[vz] -= pad_v
-            if on:
-                phi = node_phi[j - first]
+            pad_v = pad[0 if i == 0 else right, j]
+            for m in range(modal.size):
+                modal[m] += pad_v * phi[i, m]
+            if lateral_load:
                 for m in range(modal.size):
-                    modal[m] += pad_v * phi[i, m]
-            else:
-                force_r[slab] += pad_v
-            if lateral_rails:
-                yb, ybd = (base[2 + i, j], base_rate[2 + i, j]) if (on and lateral) else (0.0, 0.0)
-                pad_l = k_l[j] * (w[vy] - yb) + c_l[j] * (wd[vy] - ybd)
-                force_r[vy] -= pad_l
-                if on and lateral:
-                    phi = node_phi[j - first]
-                    for m in range(modal.size):
-                        modal[m] += pad_l * phi[2 + i, m]
-        if not on:
-            force_r[slab] -= k_s[j] * w[slab] + c_s[j] * wd[slab]
+                    modal[m] += pad[2 + i, j] * phi[2 + i, m]
 
 
 @callee
@@ -291,7 +313,7 @@ def integrate3d_track(
     qdd, udd, udd_prev, force_v = np.zeros(n_m), np.zeros(n_v), np.zeros(n_v), np.zeros(n_v)
     wdd, wdd_prev, force_r, moments = np.zeros(n_track), np.zeros(n_track), np.zeros(n_track), np.zeros(n_track)
     no_moments, work_a, work_b = np.zeros(n), np.zeros(n), np.zeros(n)
-    base, base_rate = np.zeros((4, n)), np.zeros((4, n))
+    base, base_rate, pad = np.zeros((4, n)), np.zeros((4, n)), np.zeros((4, n))
     Q, Y = np.zeros(n_wh), np.zeros(n_wh)
     offset, flange, touching, work = np.zeros(n_ws), np.zeros(n_wh), np.zeros(n_wh), np.zeros(6)
     modal, modal_prev, modal_mid = np.zeros(n_m), np.zeros(n_m), np.zeros(n_m)
@@ -331,7 +353,7 @@ def integrate3d_track(
             _ballasted_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, lateral_rails, mirrored, k_v, c_v, k_l, c_l,
                                 k_b, c_b, k_s, c_s, k_bl, c_bl, rigid_ballast, n, modal)  # fmt: skip
         else:
-            _slab_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, lateral_rails, mirrored, k_v, c_v, k_l, c_l, k_s, c_s, n, modal)
+            _slab_supports(w, wd, force_r, base, base_rate, first, node_phi, lateral, lateral_rails, mirrored, k_v, c_v, k_l, c_l, k_s, c_s, n, modal, pad)
         for i in range(n_v):
             udd[i] = force_v[i] / mass[i]
         _row_accelerations(active, n, force_r, inverse_rail_mass, inverse_support_mass, wdd)
