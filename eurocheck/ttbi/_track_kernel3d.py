@@ -175,8 +175,8 @@ def _slab_supports(w, wd, force_r, base, base_rate, first, node_phi, lateral, la
     """Ballastless: fastener forces on the rails (the lateral ones where `lateral_rails`) and,
     off the deck, on the slab (and the subgrade under it); on the deck the fasteners' forces are
     the modal load (modal, zeroed here). `mirrored`: the right rail's vertical fastener force is
-    the left's (the right rail is not integrated). pad (4, n): the fastener forces (vertical
-    left, right, lateral left, right), work space.
+    the left's (the right rail is not integrated). pad (at least 4 rows of n): the fastener
+    forces (vertical left, right, lateral left, right), work space.
 
     Level by level, in loops without branches over the nodes before the deck, on it (first ..
     first + n_on - 1) and after it: the same sums, in the same order, as node by node."""
@@ -228,45 +228,58 @@ def _slab_supports(w, wd, force_r, base, base_rate, first, node_phi, lateral, la
 
 
 @callee
-def _ballasted_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, lateral_rails, mirrored, k_v, c_v, k_l, c_l,
-                        k_b, c_b, k_s, c_s, k_bl, c_bl, rigid_ballast, n, modal):  # fmt: skip
+def _ballasted_supports(w, wd, force_r, base, base_rate, first, node_phi, lateral, lateral_rails, mirrored, k_v, c_v, k_l, c_l,
+                        k_b, c_b, k_s, c_s, k_bl, c_bl, rigid_ballast, n, modal, pad):  # fmt: skip
     """Ballasted: the fastener, ballast and sub-ballast forces under each rail seat and the
     sleeper's lateral support (module docstring; the lateral ones where `lateral_rails`); on the
     deck the forces of the lowest springs (the ballast springs where the ballast moves with the
     deck) are the modal load (modal, zeroed here). `mirrored`: the right rail seat's forces are the
-    left's (its rail, sleeper half and ballast are not integrated)."""
-    for m in range(modal.size):
-        modal[m] = 0.0
-    for j in range(n):
-        on = on_bridge[j]
-        sy = SLEEPER_LATERAL * n + j
-        for i in range(2):
-            vz, vy = (R_Z_LEFT + i) * n + j, (R_Y_LEFT + i) * n + j
-            sz, bz = (SLEEPER_LEFT + i) * n + j, (BALLAST_LEFT + i) * n + j
-            if not (mirrored and i == 1):  # else pad_v, ballast, bottom are still the left seat's, at this node
-                pad_v = k_v[j] * (w[vz] - w[sz]) + c_v[j] * (wd[vz] - wd[sz])
-                ballast = k_b[j] * (w[sz] - w[bz]) + c_b[j] * (wd[sz] - wd[bz])
-                zb, zbd = (base[i, j], base_rate[i, j]) if on else (0.0, 0.0)
-                bottom = k_s[j] * (w[bz] - zb) + c_s[j] * (wd[bz] - zbd)
-                force_r[vz] -= pad_v
-                force_r[sz] += pad_v - ballast
-                force_r[bz] += ballast - bottom  # never read where the ballast moves with the deck
-            if lateral_rails:
+    left's (its rail, sleeper half and ballast are not integrated). pad (8, n): the seats'
+    fastener, ballast and sub-ballast forces (left, right each) and the sleepers' lateral
+    support, work space.
+
+    Level by level (the deck nodes first .. first + n_on - 1): the same sums, in the same order,
+    as node by node."""
+    last = first + node_phi.shape[0]
+    for i in range(1 if mirrored else 2):
+        for j in range(n):
+            vz, sz, bz = (R_Z_LEFT + i) * n + j, (SLEEPER_LEFT + i) * n + j, (BALLAST_LEFT + i) * n + j
+            zb = base[i, j] if first <= j < last else 0.0
+            zbd = base_rate[i, j] if first <= j < last else 0.0
+            pad_v = k_v[j] * (w[vz] - w[sz]) + c_v[j] * (wd[vz] - wd[sz])
+            ballast = k_b[j] * (w[sz] - w[bz]) + c_b[j] * (wd[sz] - wd[bz])
+            bottom = k_s[j] * (w[bz] - zb) + c_s[j] * (wd[bz] - zbd)
+            force_r[vz] -= pad_v
+            force_r[sz] += pad_v - ballast
+            force_r[bz] += ballast - bottom  # never read where the ballast moves with the deck
+            pad[i, j], pad[2 + i, j], pad[4 + i, j] = pad_v, ballast, bottom
+    right = 0 if mirrored else 1
+    if lateral_rails:
+        lo, hi = (first, last) if lateral else (first, first)  # the sleepers' lateral support on the deck, or on rigid ground
+        for j in range(n):
+            sy = SLEEPER_LATERAL * n + j
+            for i in range(2):
+                vy = (R_Y_LEFT + i) * n + j
                 pad_l = k_l[j] * (w[vy] - w[sy]) + c_l[j] * (wd[vy] - wd[sy])
                 force_r[vy] -= pad_l
                 force_r[sy] += pad_l
-            if on:
-                load = ballast if rigid_ballast[j] else bottom
-                phi = node_phi[j - first]
-                for m in range(modal.size):
-                    modal[m] += load * phi[i, m]
-        if not lateral_rails:
-            continue
-        yb, ybd = (0.5 * (base[2, j] + base[3, j]), 0.5 * (base_rate[2, j] + base_rate[3, j])) if (on and lateral) else (0.0, 0.0)
-        side = k_bl[j] * (w[sy] - yb) + c_bl[j] * (wd[sy] - ybd)
-        force_r[sy] -= side
-        if on and lateral:
-            phi = node_phi[j - first]
+            yb = 0.5 * (base[2, j] + base[3, j]) if lo <= j < hi else 0.0
+            ybd = 0.5 * (base_rate[2, j] + base_rate[3, j]) if lo <= j < hi else 0.0
+            side = k_bl[j] * (w[sy] - yb) + c_bl[j] * (wd[sy] - ybd)
+            force_r[sy] -= side
+            pad[6, j] = side
+    for m in range(modal.size):
+        modal[m] = 0.0
+    lateral_load = lateral_rails and lateral
+    for j in range(first, last):
+        phi = node_phi[j - first]
+        for i in range(2):
+            seat = 0 if i == 0 else right
+            load = pad[2 + seat, j] if rigid_ballast[j] else pad[4 + seat, j]
+            for m in range(modal.size):
+                modal[m] += load * phi[i, m]
+        if lateral_load:
+            side = pad[6, j]
             for m in range(modal.size):
                 modal[m] += side * 0.5 * (phi[2, m] + phi[3, m])
 
@@ -313,7 +326,7 @@ def integrate3d_track(
     qdd, udd, udd_prev, force_v = np.zeros(n_m), np.zeros(n_v), np.zeros(n_v), np.zeros(n_v)
     wdd, wdd_prev, force_r, moments = np.zeros(n_track), np.zeros(n_track), np.zeros(n_track), np.zeros(n_track)
     no_moments, work_a, work_b = np.zeros(n), np.zeros(n), np.zeros(n)
-    base, base_rate, pad = np.zeros((4, n)), np.zeros((4, n)), np.zeros((4, n))
+    base, base_rate, pad = np.zeros((4, n)), np.zeros((4, n)), np.zeros((8, n))
     Q, Y = np.zeros(n_wh), np.zeros(n_wh)
     offset, flange, touching, work = np.zeros(n_ws), np.zeros(n_wh), np.zeros(n_wh), np.zeros(6)
     modal, modal_prev, modal_mid = np.zeros(n_m), np.zeros(n_m), np.zeros(n_m)
@@ -350,8 +363,8 @@ def integrate3d_track(
         _bending(w, theta, moments, force_r, n, spacing, EI_vertical, EI_lateral, EI_slab, ballasted, lateral_rails, mirrored,
                  reciprocal, upper, no_moments, work_a, work_b)  # fmt: skip
         if ballasted:
-            _ballasted_supports(w, wd, force_r, base, base_rate, on_bridge, first, node_phi, lateral, lateral_rails, mirrored, k_v, c_v, k_l, c_l,
-                                k_b, c_b, k_s, c_s, k_bl, c_bl, rigid_ballast, n, modal)  # fmt: skip
+            _ballasted_supports(w, wd, force_r, base, base_rate, first, node_phi, lateral, lateral_rails, mirrored, k_v, c_v, k_l, c_l,
+                                k_b, c_b, k_s, c_s, k_bl, c_bl, rigid_ballast, n, modal, pad)  # fmt: skip
         else:
             _slab_supports(w, wd, force_r, base, base_rate, first, node_phi, lateral, lateral_rails, mirrored, k_v, c_v, k_l, c_l, k_s, c_s, n, modal, pad)
         for i in range(n_v):
