@@ -18,8 +18,9 @@ def test_first_events_is_searchsorted_of_the_sample_numbers():
 
 def test_largest_and_split_are_the_array_expressions():
     """_largest == max and _split(d, v, dt) == the whole samples and remainders of d / v, bit for bit."""
+    for values in ([0.0, 2.5, 411.25, 17.3, 3.1], [411.25, 2.5, 411.25], [-3.0], [5.0, -1.0, 4.0]):
+        assert kernels._largest(np.array(values)) == max(values)
     distances = np.array([0.0, 2.5, 17.3, 3.1, 411.25])
-    assert kernels._largest(distances) == distances.max()
     speed, dt = 83.3, 0.0031
     whole, rest = kernels._split(distances, speed, dt)
     times = distances / speed

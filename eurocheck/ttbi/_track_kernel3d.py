@@ -234,9 +234,9 @@ def _ballasted_supports(w, wd, force_r, base, base_rate, first, node_phi, latera
     sleeper's lateral support (module docstring; the lateral ones where `lateral_rails`); on the
     deck the forces of the lowest springs (the ballast springs where the ballast moves with the
     deck) are the modal load (modal, zeroed here). `mirrored`: the right rail seat's forces are the
-    left's (its rail, sleeper half and ballast are not integrated). pad (8, n): the seats'
-    fastener, ballast and sub-ballast forces (left, right each) and the sleepers' lateral
-    support, work space.
+    left's (its rail, sleeper half and ballast are not integrated). pad (at least 7 rows of n),
+    work space: rows 0-1 the seats' fastener forces, 2-3 their ballast forces, 4-5 their
+    sub-ballast forces (left, right each), 6 the sleepers' lateral support.
 
     Level by level (the deck nodes first .. first + n_on - 1): the same sums, in the same order,
     as node by node."""
@@ -326,7 +326,7 @@ def integrate3d_track(
     qdd, udd, udd_prev, force_v = np.zeros(n_m), np.zeros(n_v), np.zeros(n_v), np.zeros(n_v)
     wdd, wdd_prev, force_r, moments = np.zeros(n_track), np.zeros(n_track), np.zeros(n_track), np.zeros(n_track)
     no_moments, work_a, work_b = np.zeros(n), np.zeros(n), np.zeros(n)
-    base, base_rate, pad = np.zeros((4, n)), np.zeros((4, n)), np.zeros((8, n))
+    base, base_rate, pad = np.zeros((4, n)), np.zeros((4, n)), np.zeros((7, n))  # pad: the supports' work rows
     Q, Y = np.zeros(n_wh), np.zeros(n_wh)
     offset, flange, touching, work = np.zeros(n_ws), np.zeros(n_wh), np.zeros(n_wh), np.zeros(6)
     modal, modal_prev, modal_mid = np.zeros(n_m), np.zeros(n_m), np.zeros(n_m)

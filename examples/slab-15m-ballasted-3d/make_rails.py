@@ -7,8 +7,8 @@ measured one takes; its numbers are those of a generated track, not of a real on
 
 Columns: x [m] from the deck's start (the track before the deck negative), z_left, z_right
 [mm] (positive down) and y_left, y_right [mm] (positive to the right), every 0.25 m from 120 m
-before the deck to 520 m after its start (the 3D model's 100 m approaches, the 15 m span and the
-HSLM-A5's 390 m from its first axle to its last, with room to spare).
+before the deck to 520 m after its start: room for the 3D model's default 100 m approaches (the
+example runs 50 m), the 15 m span and the HSLM-A5's 390 m from its first axle to its last.
 
 Run: python make_rails.py  (writes rails.csv next to this script)
 """
