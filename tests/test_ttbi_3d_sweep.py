@@ -7,7 +7,7 @@ import types
 import numpy as np
 import pytest
 
-from eurocheck.ttbi.outputs import STEP_CHECK_TOLERANCE, convergence_gaps, lift_off_gaps
+from eurocheck.ttbi.outputs import STEP_CHECK_TOLERANCE, convergence_gaps, lift_off_gaps, step_check_note
 from eurocheck.ttbi.running_safety import Governing, RunningSafety
 from eurocheck.ttbi.safety_envelope import SAFETY_QUANTITIES, SafetyEnvelopeBuilder
 
@@ -54,6 +54,26 @@ def test_a_step_check_change_above_the_tolerance_is_a_gap_of_that_quantity_only(
     gaps = convergence_gaps(check)
     assert set(gaps) == {"nadal_index"} and "16.0 %" in gaps["nadal_index"] and "not converged" in gaps["nadal_index"]
     assert convergence_gaps(None) == {} and convergence_gaps({"relative_change": 0.5}) == {}  # the vertical check has no per-quantity changes
+
+
+def test_the_step_check_note_names_the_quantities_that_moved():
+    """The 3D check: the note names each quantity above the tolerance, largest first, and how far
+    the others moved at most; the vertical check (one change for all) keeps its overall note;
+    nothing above the tolerance, no note."""
+    check = {
+        "time_step_s": 1e-4, "train": "HSLM-A5", "speed_kmh": 360.0, "relative_change": 0.0355,
+        "relative_changes": {"guiding_force_rms": 0.0355, "nadal_index": 0.0012, "deck_acceleration_z": 0.0004},
+    }  # fmt: skip
+    note = step_check_note(check)
+    assert note.startswith("halving the TTBI time step moved guiding_force_rms by 3.55 % (more than 1 %)")
+    assert "the checks on it are NOT EVALUATED" in note and note.endswith("every other governing maximum moved by at most 0.12 %")
+    assert "the results are not converged" not in note
+    two = dict(check, relative_changes={"nadal_index": 0.02, "guiding_force_rms": 0.0355})
+    assert "moved guiding_force_rms by 3.55 %, nadal_index by 2.00 %" in step_check_note(two) and "every other" not in step_check_note(two)
+    assert "the checks on them" in step_check_note(two)
+    vertical = {"relative_change": 0.034}
+    assert step_check_note(vertical) == "halving the TTBI time step moved the governing maxima by 3.40 % (more than 1 %): the results are not converged in time"
+    assert step_check_note(dict(check, relative_change=0.009)) is None and step_check_note(None) is None
 
 
 def test_a_lift_off_over_the_deck_is_a_gap_of_the_quotients_in_3d_only():

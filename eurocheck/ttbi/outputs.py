@@ -163,6 +163,27 @@ def _gap_text(step_check: dict, name: str, change: float) -> str:
     )
 
 
+def step_check_note(step_check: dict | None) -> str | None:
+    """The note where the time-step halving check moved a governing maximum by more than
+    STEP_CHECK_TOLERANCE; None where it moved none. The 3D check measures each quantity: the note
+    names those that moved (their checks are NOT EVALUATED, `convergence_gaps`) and says how far
+    the others moved, so that one unconverged quantity does not read as every result."""
+    if step_check is None or step_check["relative_change"] <= STEP_CHECK_TOLERANCE:
+        return None
+    limit = f"more than {100 * STEP_CHECK_TOLERANCE:g} %"
+    changes = step_check.get("relative_changes")
+    if not changes:
+        return f"halving the TTBI time step moved the governing maxima by {100 * step_check['relative_change']:.2f} % ({limit}): the results are not converged in time"
+    moved = sorted(((c, n) for n, c in changes.items() if c > STEP_CHECK_TOLERANCE), reverse=True)
+    rest = [c for c in changes.values() if c <= STEP_CHECK_TOLERANCE]
+    listed = ", ".join(f"{name} by {100 * change:.2f} %" for change, name in moved)
+    others = f"; every other governing maximum moved by at most {100 * max(rest):.2f} %" if rest else ""
+    return (
+        f"halving the TTBI time step moved {listed} ({limit}): not converged in time, the checks on "
+        f"{'it' if len(moved) == 1 else 'them'} are NOT EVALUATED (or FAIL where they fail already){others}"
+    )
+
+
 def lift_off_gaps(case, responses) -> dict[str, str]:
     """Y/Q of a wheel off its rail is undefined (left out of the maxima): where a wheel lifted off
     over the deck, the Nadal and derailment-coefficient maxima do not stand for the whole crossing."""
@@ -200,11 +221,9 @@ def ttbi_outputs(case, bridge, responses, notes, governing, points):
             + (f"; {with_deck} moves with the deck and is not in the track model: its mass belongs in the bridge's mass" if with_deck else "")
         )
     step_check = _halving_check(case, bridge, found, points)
-    if step_check is not None and step_check["relative_change"] > STEP_CHECK_TOLERANCE:
-        notes.append(
-            f"halving the TTBI time step moved the governing maxima by {100 * step_check['relative_change']:.2f} % "
-            f"(more than {100 * STEP_CHECK_TOLERANCE:g} %): the results are not converged in time"
-        )
+    step_note = step_check_note(step_check)
+    if step_note is not None:
+        notes.append(step_note)
     for r in responses:
         first = r.ttbi.first_lift_off
         if first is None:
