@@ -25,8 +25,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 from common import APPROACH, SPEED, timed  # noqa: E402
 from eurocheck.bridges.modal import spline_pieces  # noqa: E402
 from eurocheck.bridges.continuous import Section, continuous_bridge  # noqa: E402
-from eurocheck.ttbi.crossing3d import Bridge3D, RailIrregularities, conical_contact, crossing3d, flat_contact, from_vertical  # noqa: E402
-from eurocheck.ttbi.simulate import WHEEL_RADIUS, crossing, hertz_constant  # noqa: E402
+from eurocheck.ttbi.crossing3d import Bridge3D, RailIrregularities, conical_contact, crossing3d  # noqa: E402
+from eurocheck.ttbi.simulate import crossing, hertz_constant  # noqa: E402
 from eurocheck.ttbi.vehicles import hslm_vehicle_train  # noqa: E402
 from test_ttbi_3d_kernel import K_CREEP, R0, car_3d  # noqa: E402
 
@@ -75,19 +75,13 @@ def run(cars: int, n_modes: int, step_scale: float = 1.0):
 
 
 def vertical_case(repeat: int) -> None:
-    """HSLM-A3 (46 wheelsets) on the D5.1 25 m bridge (3 modes), smooth track, 390 km/h: the vertical
-    kernel against the 3D kernel running the same vehicle with its lateral freedoms absent."""
+    """HSLM-A3 (46 wheelsets) on the D5.1 25 m bridge (3 modes), smooth track, 390 km/h: the
+    vertical-plane model (`simulate.crossing`: the 3D kernel with the lateral freedoms absent)."""
     d51 = continuous_bridge((25.0,), (Section(0.0, 25.0, 152e9, 33_100.0),), 0.01, n_modes=3)
     train = hslm_vehicle_train("HSLM-A3")
-    dt = crossing(d51, train, SPEED, [12.5], approach=APPROACH, duration=1e-3).time_step
-    vehicle, contact, deck = from_vertical(train, 0.75, WHEEL_RADIUS), flat_contact(hertz_constant(WHEEL_RADIUS) / 2, WHEEL_RADIUS), Bridge3D.from_modal(d51)
-    crossing3d(deck, vehicle, contact, SPEED, [12.5], approach=APPROACH, duration=1e-3, time_step=dt)
-    for name, job in (
-        ("vertical kernel", lambda: crossing(d51, train, SPEED, [12.5], approach=APPROACH, time_step=dt)),
-        ("3D kernel, lateral freedoms absent", lambda: crossing3d(deck, vehicle, contact, SPEED, [12.5], approach=APPROACH, time_step=dt)),
-    ):
-        _, wall, cpu = timed(job, repeat)
-        print(f"HSLM-A3 vertical, {name}: best wall {wall:.2f} s, CPU {cpu:.2f} s (dt {dt * 1e6:.1f} us)")
+    crossing(d51, train, SPEED, [12.5], approach=APPROACH, duration=1e-3)  # load the kernel
+    result, wall, cpu = timed(lambda: crossing(d51, train, SPEED, [12.5], approach=APPROACH), repeat)
+    print(f"HSLM-A3 vertical plane: best wall {wall:.2f} s, CPU {cpu:.2f} s (dt {result.time_step * 1e6:.1f} us)")
 
 
 def main() -> None:

@@ -1,5 +1,5 @@
 """The 3D crossing integrator (issue 10): two rails, lateral, roll and yaw, contact with creep.
-Validated against the vertical-plane kernel, symmetry, Klingel's kinematic wavelength, the
+Validated as the vertical-plane model's kernel (the numbers of the kernel it replaced), symmetry, Klingel's kinematic wavelength, the
 eigenvalues of a linearised suspended wheelset and the statics of flange contact."""
 
 import numpy as np
@@ -13,7 +13,8 @@ from eurocheck.bridges.modal import spline_pieces
 from eurocheck.ttbi.crossing3d import Bridge3D, RailIrregularities, Vehicle3D, conical_contact, crossing3d, flat_contact, from_vertical, time_step_3d
 from eurocheck.ttbi.errors3d import TTBI3DError
 from eurocheck.ttbi.states3d import static_state_3d, static_wheel_loads
-from eurocheck.ttbi.simulate import WHEEL_RADIUS, crossing, hertz_constant
+from eurocheck.ttbi.simulate import WHEEL_RADIUS, crossing, hertz_constant, static_state
+from eurocheck.ttbi.sweep import profiles
 from eurocheck.ttbi.vehicles import G, sprung_mass_train
 
 C_H = hertz_constant(WHEEL_RADIUS)  # [N/m^1.5]
@@ -127,30 +128,59 @@ def offset_state(vehicle: Vehicle3D, contact, y: float, conicity: float):
 # --- 1. the vertical-plane special case ----------------------------------------------------------
 
 
-def test_vertical_vehicle_reproduces_the_vertical_kernel():
-    """Sprung masses on unsprung wheels (no lateral, roll or yaw DOFs), tread contact only, on a
-    vertical-only 25 m bridge (3 modes): the 3D kernel matches eurocheck.ttbi.simulate.crossing
-    (the vertical kernel) within 0.5 % in the deck's maximum acceleration and displacement and the
-    wheel-force extremes (the two wheels of a wheelset summed against its one wheel: each wheel
-    takes half the Hertz constant, so that the same approach gives half the force), and every
-    lateral output is exactly zero."""
+def test_vertical_plane_crossing_is_the_3d_kernel_without_lateral_freedoms():
+    """Sprung masses on unsprung wheels, tread contact only, on a vertical-only 25 m bridge (3
+    modes): eurocheck.ttbi.simulate.crossing is crossing3d on the vehicle with its lateral, roll
+    and yaw freedoms absent (from_vertical, each wheel a wheelset of two wheels on flat treads with
+    half the Hertz constant, so that the same approach gives half the force): its wheel forces are
+    the two wheels' sums and its deck and carbody outputs crossing3d's, to the bit, and every
+    lateral output of crossing3d is exactly zero."""
     bridge = continuous_bridge((25.0,), (Section(0.0, 25.0, 152e9, 33_100.0),), 0.01, n_modes=3)
     offsets = np.array([0.0, 3.0, 20.0, 23.0, 40.0, 43.0])
     vehicle = sprung_mass_train("test", 17_000.0, 1.2e6, 2e4, 1800.0, offsets)
-    ref = crossing(bridge, vehicle, 90.0, [12.5, 6.0], approach=20.0)
-    result = crossing3d(Bridge3D.from_modal(bridge), from_vertical(vehicle, B0, WHEEL_RADIUS), flat_contact(C_H / 2, WHEEL_RADIUS), 90.0, [12.5, 6.0], approach=20.0, time_step=ref.time_step)
-    wheelset_forces = result.Q[0::2] + result.Q[1::2]
-    for mine, theirs in (
-        (result.deck_vertical_acceleration, ref.deck_acceleration),
-        (result.deck_vertical, ref.deck_displacement),
-        (wheelset_forces, ref.wheel_forces),
-        (-wheelset_forces, -ref.wheel_forces),
-        (result.carbody_vertical, ref.carbody_acceleration),
-    ):
-        assert np.abs(mine).max(axis=1) == pytest.approx(np.abs(theirs).max(axis=1), rel=5e-3)
+    vertical = crossing(bridge, vehicle, 90.0, [12.5, 6.0], approach=20.0)
+    u = static_state(vehicle, False)  # the vertical model's start (crossing3d's own seats the wheels by Newton: round-off apart)
+    result = crossing3d(Bridge3D.from_modal(bridge), from_vertical(vehicle, B0, WHEEL_RADIUS), flat_contact(C_H / 2, WHEEL_RADIUS), 90.0, [12.5, 6.0],
+                        approach=20.0, time_step=vertical.time_step, initial_state=(u, np.zeros_like(u)))  # fmt: skip
+    assert np.array_equal(vertical.wheel_forces, result.Q[0::2] + result.Q[1::2])
     assert np.array_equal(result.Q[0::2], result.Q[1::2])
+    assert np.array_equal(vertical.deck_acceleration, result.deck_vertical_acceleration)
+    assert np.array_equal(vertical.deck_displacement, result.deck_vertical)
+    assert np.array_equal(vertical.carbody_acceleration, result.carbody_vertical)
+    assert np.abs(vertical.deck_acceleration).max() > 0.1 and vertical.carbody_acceleration.shape[0] == offsets.size
     for lateral in (result.Y, result.wheelset_offset, result.deck_lateral, result.deck_lateral_acceleration, result.carbody_lateral):
         assert not np.any(lateral)
+
+
+@pytest.mark.parametrize(
+    "rigid, deck_acceleration, wheel_force_range, carbody_acceleration",
+    [
+        (False, (0.5168353714778751, 0.46335141292859905), (229166.3966174226, 132125.31818527452), 1.4790972057546228),
+        (True, (0.5000812233992548, 0.4631167178210406), (228362.17204576902, 133701.67030047363), 1.4760428417300366),
+    ],
+)
+def test_vertical_plane_crossing_keeps_the_vertical_kernels_numbers(rigid, deck_acceleration, wheel_force_range, carbody_acceleration):
+    """The vertical-plane crossing on rigid rails, Hertz and rigid contact, through the 3D kernel
+    gives the numbers of the vertical-plane kernel it replaced (`_kernel.integrate`, removed after
+    commit eac4c72, which computed the values below) within 1e-12: two sprung masses of 17 t on
+    1.8 t wheels, the D5.1 25 m bridge's 3 modes, a D5.1 alert-limit realisation (seed 1), 90 m/s.
+    The two kernels differ only in the order of their sums (round-off, 1e-13 of the largest force)."""
+    bridge = continuous_bridge((25.0,), (Section(0.0, 25.0, 152e9, 33_100.0),), 0.01, n_modes=3)
+    vehicle = sprung_mass_train("test", 17_000.0, 1.2e6, 2e4, 1800.0, np.array([0.0, 3.0, 20.0, 23.0]))
+    (profile,), _, _ = profiles("d51-alert-limit", 1, 1, -20.0, 75.0)
+    result = crossing(bridge, vehicle, 90.0, [12.5, 6.0], profile, approach=20.0, rigid=rigid)
+    assert np.abs(result.deck_acceleration).max(axis=1) == pytest.approx(deck_acceleration, rel=1e-12)
+    assert (result.wheel_forces.max(), result.wheel_forces.min()) == pytest.approx(wheel_force_range, rel=1e-12)
+    assert np.abs(result.carbody_acceleration).max() == pytest.approx(carbody_acceleration, rel=1e-12)
+    assert result.time.size == (1957 if rigid else 2193) and not result.lift_off_steps.any()
+
+
+def test_rigid_contact_refuses_what_it_does_not_hold():
+    """Rigid contact holds wheelsets without lateral, roll and yaw freedoms on rigid rails only: a
+    wheelset with a lateral freedom is refused with a TTBI3DError naming the freedoms."""
+    vehicle = car_3d()
+    with pytest.raises(TTBI3DError, match="lateral, roll and yaw freedoms"):
+        crossing3d(no_bridge(), vehicle, flat_contact(C_H, R0), 60.0, [0.5], approach=5.0, rigid=True, duration=0.01)
 
 
 # --- 2. symmetry ------------------------------------------------------------------------------------

@@ -1,4 +1,5 @@
-"""Compiled time integration of the coupled vehicle-bridge system (see `simulate`).
+"""The time integration of the coupled vehicle-bridge system, the parts every kernel shares
+(`_kernel3d`, the crossing on rigid rails; `_track_kernel`, `_track_kernel3d`, on a track).
 
 Vehicles: Zhai's explicit two-step scheme (Zhai 1996, Int. J. Numer. Meth. Engng 39, 4199-4214):
     X+ = X + V dt + (1/2 + psi) A dt^2 - psi A- dt^2,   V+ = V + (1 + phi) A dt - phi A- dt,
@@ -17,7 +18,6 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
 from eurocheck import kernel_cache
@@ -198,31 +198,6 @@ def modal_step(q, qd, f0, f1, propagator):
 
 
 @callee
-def _wheels_on_deck(front, wheel_offset, deck_length, xb, coefficients, piece, on, wheel_phi, wheel_phi1, wheel_phi2, derivatives):
-    """Which wheels stand on the deck at this front position, and the shapes under them (their
-    x-derivatives too with `derivatives`)."""
-    for w in range(wheel_offset.size):
-        x = front - wheel_offset[w]
-        on[w] = 0.0 <= x <= deck_length
-        if on[w]:
-            while piece[w] < xb.size - 2 and x > xb[piece[w] + 1]:
-                piece[w] += 1
-            _shape(xb, coefficients, x, piece[w], wheel_phi[w], wheel_phi1[w], wheel_phi2[w], derivatives)
-
-
-@callee
-def _modal_load(forces, on, wheel_phi, out):
-    """out = sum over the wheels on the deck of force * phi(wheel)."""
-    for m in range(out.size):
-        out[m] = 0.0
-    for w in range(forces.size):
-        if on[w]:
-            f = forces[w]
-            for m in range(out.size):
-                out[m] += f * wheel_phi[w, m]
-
-
-@callee
 def _solve_added_mass(rhs, on, wheel_mass, wheel_phi, rows, gram, y, qdd):
     """qdd = (I + sum m_w phi_w phi_w^T)^-1 rhs over the wheels on the deck, by the Woodbury
     identity with B = sqrt(m_w) phi_w: qdd = rhs - B^T (I + B B^T)^-1 B rhs (Cholesky of the
@@ -269,135 +244,4 @@ def _solve_added_mass(rhs, on, wheel_mass, wheel_phi, rows, gram, y, qdd):
             qdd[m] -= rows[a, m] * y[a]
 
 
-@numba.njit(cache=True)
-def integrate(
-    omega, zeta, propagator, xb, coefficients, deck_length,
-    mass, gravity, s_up_b, s_up_p, s_up_lev, s_lo_b, s_lo_p, s_lo_lev, s_k, s_c,
-    wheel_dof, wheel_offset, wheel_mass,
-    rigid, hertz_constant,
-    r, r1, r2, r_x0, r_dx,
-    speed, x_front0, dt, n_steps, out_every,
-    point_phi, pivot_b, pivot_p, pivot_lev,
-    q, qd, u, ud,
-    t_out, f_out, d_out, a_out, c_out, lift,
-):  # fmt: skip
-    """Integrate from the given state (modified in place) and fill the samples every `out_every`
-    steps (`allocate_samples`): time, wheel contact forces (n_w), deck displacement and acceleration
-    at the points, carbody acceleration at the pivots, and the count of steps with a wheel off the
-    rail. `propagator` is `modal_propagator(omega, zeta, dt)`, coefficients (n_pieces, 4, n_modes)."""
-    n_m = omega.size
-    n_v = mass.size
-    n_w = wheel_dof.size
-    piece = np.zeros(n_w, dtype=np.int64)
-    wheel_phi = np.zeros((n_w, n_m))
-    wheel_phi1 = np.zeros((n_w, n_m))
-    wheel_phi2 = np.zeros((n_w, n_m))
-    on = np.zeros(n_w, dtype=np.bool_)
-    # the same at the wheels' positions one step later (the end of the step's force ramp)
-    next_phi = np.zeros((n_w, n_m))
-    next_phi1 = np.zeros((n_w, n_m))
-    next_phi2 = np.zeros((n_w, n_m))
-    next_on = np.zeros(n_w, dtype=np.bool_)
-    qdd = np.zeros(n_m)
-    udd = np.zeros(n_v)
-    udd_prev = np.zeros(n_v)
-    force_v = np.zeros(n_v)
-    contact = np.zeros(n_w)
-    contact_prev = np.zeros(n_w)
-    predicted = np.zeros(n_w)
-    load_start = np.zeros(n_m)
-    load_end = np.zeros(n_m)
-    rhs = np.zeros(n_m)
-    rows = np.zeros((n_w, n_m))
-    gram = np.zeros((n_w, n_w))
-    y = np.zeros(n_w)
-    _wheels_on_deck(x_front0, wheel_offset, deck_length, xb, coefficients, piece, on, wheel_phi, wheel_phi1, wheel_phi2, rigid)
-    for step in range(n_steps + 1):
-        t = step * dt
-        front = x_front0 + speed * t
-        # --- suspension forces (upper point compression positive)
-        if rigid:
-            # wheels follow the rail: set their state from the bridge and the profile
-            for w in range(n_w):
-                x = front - wheel_offset[w]
-                rr, rr1, rr2 = _profile(r, r1, r2, r_x0, r_dx, x)
-                z = rr
-                zd = speed * rr1
-                if on[w]:
-                    for m in range(n_m):
-                        z += wheel_phi[w, m] * q[m]
-                        zd += wheel_phi[w, m] * qd[m] + speed * wheel_phi1[w, m] * q[m]
-                u[wheel_dof[w]] = z
-                ud[wheel_dof[w]] = zd
-        suspension_forces(u, ud, gravity, s_up_b, s_up_p, s_up_lev, s_lo_b, s_lo_p, s_lo_lev, s_k, s_c, force_v)
-        # --- contact forces and accelerations
-        if not rigid:
-            for w in range(n_w):
-                x = front - wheel_offset[w]
-                rr, rr1, rr2 = _profile(r, r1, r2, r_x0, r_dx, x)
-                rail = rr
-                if on[w]:
-                    rail += _dot(wheel_phi[w], q)
-                delta = u[wheel_dof[w]] - rail
-                if delta > 0.0:
-                    contact[w] = hertz_constant * delta * math.sqrt(delta)
-                else:
-                    contact[w] = 0.0
-                    lift[w] += 1
-            if step % out_every == 0:  # the modal accelerations are output only
-                _modal_load(contact, on, wheel_phi, load_start)
-                for m in range(n_m):
-                    qdd[m] = load_start[m] - 2.0 * zeta[m] * omega[m] * qd[m] - omega[m] * omega[m] * q[m]
-            for w in range(n_w):
-                force_v[wheel_dof[w]] -= contact[w]
-            for i in range(n_v):
-                udd[i] = force_v[i] / mass[i]
-        else:
-            # (I + sum m_w phi phi^T) qdd = -2 zeta omega qd - omega^2 q + sum (S_w + m_w g - m_w h_w) phi
-            for a in range(n_m):
-                rhs[a] = -2.0 * zeta[a] * omega[a] * qd[a] - omega[a] * omega[a] * q[a]
-            for w in range(n_w):
-                if on[w]:
-                    x = front - wheel_offset[w]
-                    rr, rr1, rr2 = _profile(r, r1, r2, r_x0, r_dx, x)
-                    h = speed * speed * rr2
-                    for m in range(n_m):
-                        h += 2.0 * speed * wheel_phi1[w, m] * qd[m] + speed * speed * wheel_phi2[w, m] * q[m]
-                    load = force_v[wheel_dof[w]] - wheel_mass[w] * h  # suspension and weight less the wheel's inertia
-                    for a in range(n_m):
-                        rhs[a] += load * wheel_phi[w, a]
-            _solve_added_mass(rhs, on, wheel_mass, wheel_phi, rows, gram, y, qdd)
-            for i in range(n_v):
-                udd[i] = force_v[i] / mass[i] if mass[i] > 0 else 0.0
-            for w in range(n_w):
-                x = front - wheel_offset[w]
-                rr, rr1, rr2 = _profile(r, r1, r2, r_x0, r_dx, x)
-                acc = speed * speed * rr2
-                if on[w]:
-                    for m in range(n_m):
-                        acc += wheel_phi[w, m] * qdd[m] + 2.0 * speed * wheel_phi1[w, m] * qd[m] + speed * speed * wheel_phi2[w, m] * q[m]
-                udd[wheel_dof[w]] = acc
-                contact[w] = force_v[wheel_dof[w]] - wheel_mass[w] * acc
-        # --- output
-        if step % out_every == 0:
-            record_sample(step // out_every, t, contact, point_phi, q, qdd, udd, pivot_b, pivot_p, pivot_lev, t_out, f_out, d_out, a_out, c_out)
-        if step == n_steps:
-            break
-        # --- the bridge: exact update under the wheel forces at the step's midpoint (1.5 F - 0.5 F-),
-        # their modal loads going linearly from the wheels' positions now to those one step on;
-        # the vehicles: Zhai's explicit step
-        for w in range(n_w):
-            predicted[w] = contact[w] if step == 0 else 1.5 * contact[w] - 0.5 * contact_prev[w]
-            contact_prev[w] = contact[w]
-        _wheels_on_deck(front + speed * dt, wheel_offset, deck_length, xb, coefficients, piece, next_on, next_phi, next_phi1, next_phi2, rigid)
-        _modal_load(predicted, on, wheel_phi, load_start)
-        _modal_load(predicted, next_on, next_phi, load_end)
-        modal_step(q, qd, load_start, load_end, propagator)
-        zhai_step(u, ud, udd, udd_prev, dt, step == 0)
-        wheel_phi, next_phi = next_phi, wheel_phi
-        wheel_phi1, next_phi1 = next_phi1, wheel_phi1
-        wheel_phi2, next_phi2 = next_phi2, wheel_phi2
-        on, next_on = next_on, on
-
-
-kernel_cache.refresh(integrate)  # before any cached kernel of this module loads
+kernel_cache.refresh(modal_step)  # before any cached kernel of this module loads

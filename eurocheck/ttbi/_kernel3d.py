@@ -50,9 +50,18 @@ tread and the flange point's lead ahead of the axle are neglected):
 The rail receives the opposite: Q = -F_z (down positive) and Y = -F_y (right positive) per wheel,
 into the bridge's modal loads as Q phi_vertical(rail) + Y phi_lateral(rail).
 
-Integration as the vertical kernel (`_kernel.integrate`): Zhai's explicit scheme for the vehicle
-DOFs, the exact modal propagator for the bridge under the wheel forces at the step's midpoint
-(1.5 F - 0.5 F-) ramped between the wheels' positions at the start and the end of the step.
+Integration (`_kernel`): Zhai's explicit scheme for the vehicle DOFs, the exact modal propagator
+for the bridge under the wheel forces at the step's midpoint (1.5 F - 0.5 F-) ramped between the
+wheels' positions at the start and the end of the step.
+
+Rigid contact (`rigid`, for validation against moving masses; wheelsets without lateral, roll and
+yaw DOFs): each wheelset follows the mean height of its two rails, z = r + psi q with psi the mean
+of the two rails' vertical shapes and r the mean irregularity, so z' = V r' + psi q' + V psi' q and
+z'' = psi q'' + h, h = V^2 r'' + 2 V psi' q' + V^2 psi'' q. Its inertia enters the modal equations:
+(I + sum m_w psi psi^T) q'' = -2 zeta omega q' - omega^2 q + sum (F_w - m_w h) psi over the wheelsets
+on the deck, F_w the suspension's force and the weight on the wheelset (`_kernel._solve_added_mass`);
+its contact force F_w - m_w z'', half on each wheel. The bridge then advances under these forces as
+under the Hertz contact's.
 """
 
 from __future__ import annotations
@@ -64,7 +73,7 @@ import numpy as np
 
 from eurocheck import kernel_cache
 from eurocheck.callee import callee, inlined_callee
-from eurocheck.ttbi._kernel import _dot, _shape, modal_step, zhai_step
+from eurocheck.ttbi._kernel import _dot, _shape, _solve_added_mass, modal_step, zhai_step
 
 LEFT, RIGHT = 0, 1
 #: rows of the irregularity arrays: vertical left, vertical right, lateral left, lateral right
@@ -124,28 +133,30 @@ def _value(u, dof):
 
 
 @callee
-def _shapes_at(x, on, lateral, xb, coefficients, piece, phi, scratch):
-    """The four rail shapes (vertical left, right; lateral left, right) at x (the lateral ones
-    where `lateral`); the piece index moves forward only (the wheels do)."""
+def _shapes_at(x, on, components, xb, coefficients, piece, phi, scratch):
+    """The first `components` of the four rail shapes (vertical left, right; lateral left,
+    right) at x; the piece index moves forward only (the wheels do)."""
     while piece < xb.size - 2 and x > xb[piece + 1]:
         piece += 1
     if on:
-        for c in range(4 if lateral else 2):
+        for c in range(components):
             _shape(xb, coefficients[c], x, piece, phi[c], scratch, scratch, False)
     return piece
 
 
 @callee
-def _modal_load(Q, Y, on, phi, lateral, out):
-    """sum over the wheels on the deck of Q phi_vertical(rail) + Y phi_lateral(rail)."""
+def _modal_load(Q, Y, on, phi, lateral, mirrored, out):
+    """sum over the wheels on the deck of Q phi_vertical(rail) + Y phi_lateral(rail); `mirrored`:
+    the right rail's vertical shape is the left's (`_positions` left it out)."""
     for m in range(out.size):
         out[m] = 0.0
     for j in range(on.size):
         if on[j]:
             for i in range(2):
                 q_w, y_w = Q[2 * j + i], Y[2 * j + i]
+                shape = phi[j, LEFT if mirrored else i]
                 for m in range(out.size):
-                    out[m] += q_w * phi[j, i, m]
+                    out[m] += q_w * shape[m]
                 if lateral:
                     for m in range(out.size):
                         out[m] += y_w * phi[j, 2 + i, m]
@@ -248,6 +259,10 @@ def _contact_forces(front, speed, lateral, mirrored, q, qd, u, ud, force_v, ws_o
         centre = 0.0
         _rails_at(irr, irr_x0, irr_dx, x, rail)
         for i in range(2):
+            if mirrored and i == RIGHT:  # `work` holds the left wheel's contact, the rails are level
+                centre += 0.5 * rail[Y_LEFT]
+                _take_wheel_forces(work, 2 * j + i, dof_z, dof_y, dof_roll, dof_yaw, Y, Q, flange, touching, force_v)
+                continue
             s = b0[j] if i == RIGHT else -b0[j]
             z_rail, y_rail, yd_rail = rail[Z_LEFT + i], rail[Y_LEFT + i], 0.0
             if on[j]:
@@ -256,20 +271,21 @@ def _contact_forces(front, speed, lateral, mirrored, q, qd, u, ud, force_v, ws_o
                     y_rail += _dot(phi[j, 2 + i], q)
                     yd_rail = _dot(phi[j, 2 + i], qd)  # the rail's material velocity (module docstring)
             centre += 0.5 * y_rail
-            if not (mirrored and i == RIGHT):  # mirrored: `work` holds the left wheel's contact
-                _wheel_contact(i, s, r0[j], speed, zw, yw, phi_w, ydw, phid_w, psi_w, psid_w, z_rail, y_rail, yd_rail,
-                               e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature, work)  # fmt: skip
+            _wheel_contact(i, s, r0[j], speed, zw, yw, phi_w, ydw, phid_w, psi_w, psid_w, z_rail, y_rail, yd_rail,
+                           e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature, work)  # fmt: skip
             _take_wheel_forces(work, 2 * j + i, dof_z, dof_y, dof_roll, dof_yaw, Y, Q, flange, touching, force_v)
         offset[j] = yw - centre
 
 
 @callee
-def _positions(front, ws_offset, deck_length, lateral, xb, coefficients, piece, on, phi, scratch):
-    """Which wheelsets stand on the deck at this front position, and the rail shapes under them."""
+def _positions(front, ws_offset, deck_length, lateral, mirrored, xb, coefficients, piece, on, phi, scratch):
+    """Which wheelsets stand on the deck at this front position, and the rail shapes under them
+    (`mirrored`: the left rail's vertical shape alone, the right's the same)."""
+    components = 1 if mirrored else (4 if lateral else 2)
     for j in range(ws_offset.size):
         x = front - ws_offset[j]
         on[j] = 0.0 <= x <= deck_length
-        piece[j] = _shapes_at(x, on[j], lateral, xb, coefficients, piece[j], phi[j], scratch)
+        piece[j] = _shapes_at(x, on[j], components, xb, coefficients, piece[j], phi[j], scratch)
 
 
 @callee
@@ -291,13 +307,62 @@ def _deck_points(point_phi, q, qdd, d_out, a_out, k):
         a_out[p, k] = _dot(point_phi[p], qdd)
 
 
+@callee
+def _rigid_rails(front, speed, q, qd, u, ud, ws_offset, ws_dof, on, xb, coefficients, piece, irr, irr_d1, irr_d2, irr_x0, irr_dx,
+                 psi, psi1, psi2, h, shape, shape1, shape2, rail, slope, curvature):  # fmt: skip
+    """Rigid contact (module docstring): each wheelset's z and z' from its rails, psi (n_ws,
+    n_modes) the mean vertical shape under it, h[j] its acceleration less psi q''."""
+    for j in range(ws_offset.size):
+        x = front - ws_offset[j]
+        _rails_at(irr, irr_x0, irr_dx, x, rail)
+        _rails_at(irr_d1, irr_x0, irr_dx, x, slope)
+        _rails_at(irr_d2, irr_x0, irr_dx, x, curvature)
+        z = 0.5 * (rail[Z_LEFT] + rail[Z_RIGHT])
+        zd = speed * 0.5 * (slope[Z_LEFT] + slope[Z_RIGHT])
+        acc = speed * speed * 0.5 * (curvature[Z_LEFT] + curvature[Z_RIGHT])
+        if on[j]:
+            _shape(xb, coefficients[0], x, piece[j], psi[j], psi1[j], psi2[j], True)
+            _shape(xb, coefficients[1], x, piece[j], shape, shape1, shape2, True)
+            for m in range(q.size):
+                psi[j, m] = 0.5 * (psi[j, m] + shape[m])
+                psi1[j, m] = 0.5 * (psi1[j, m] + shape1[m])
+                psi2[j, m] = 0.5 * (psi2[j, m] + shape2[m])
+            z += _dot(psi[j], q)
+            zd += _dot(psi[j], qd) + speed * _dot(psi1[j], q)
+            acc += 2.0 * speed * _dot(psi1[j], qd) + speed * speed * _dot(psi2[j], q)
+        u[ws_dof[j, 1]] = z
+        ud[ws_dof[j, 1]] = zd
+        h[j] = acc
+
+
+@callee
+def _rigid_contact(omega, zeta, q, qd, mass, force_v, ws_dof, on, psi, h, wheelset_mass, rhs, rows, gram, y, qdd, udd, Q, Y):
+    """Rigid contact: q'' with the wheelsets' inertia (module docstring), every DOF's acceleration
+    and each wheel's force (half its wheelset's)."""
+    for m in range(q.size):
+        rhs[m] = -2.0 * zeta[m] * omega[m] * qd[m] - omega[m] * omega[m] * q[m]
+    for j in range(ws_dof.shape[0]):
+        if on[j]:
+            load = force_v[ws_dof[j, 1]] - wheelset_mass[j] * h[j]
+            for m in range(q.size):
+                rhs[m] += load * psi[j, m]
+    _solve_added_mass(rhs, on, wheelset_mass, psi, rows, gram, y, qdd)
+    for i in range(mass.size):
+        udd[i] = force_v[i] / mass[i] if mass[i] > 0.0 else 0.0
+    for j in range(ws_dof.shape[0]):
+        acc = h[j] + (_dot(psi[j], qdd) if on[j] else 0.0)
+        udd[ws_dof[j, 1]] = acc
+        Q[2 * j] = Q[2 * j + 1] = 0.5 * (force_v[ws_dof[j, 1]] - wheelset_mass[j] * acc)
+        Y[2 * j] = Y[2 * j + 1] = 0.0
+
+
 @numba.njit(cache=True)
 def integrate3d(
     omega, zeta, propagator, xb, coefficients, deck_length, lateral, mirrored,
     mass, k_indptr, k_indices, k_data, c_indptr, c_indices, c_data, gravity,
     ws_offset, ws_dof, b0, r0,
     e, gamma, radius, y0, dy, c_h, k11, k22, k23, k33, mu, curvature,
-    irr, irr_x0, irr_dx,
+    irr, irr_x0, irr_dx, rigid, irr_d1, irr_d2,
     speed, x_front0, dt, n_steps, out_every,
     point_v, point_l, channel_dof, channel_coef,
     q, qd, u, ud,
@@ -310,6 +375,8 @@ def integrate3d(
     (2 sides, n_points, n_grid) on the grid y0 + dy i; c_h, k11.. (2, n_points). irr (4, n):
     irregularities (Z_LEFT, Z_RIGHT, Y_LEFT, Y_RIGHT) on x0 + dx i. curvature: 1 / R [1/m] of a
     constant curve (positive to the right; 0.0 straight), its loads already in `gravity`.
+    `rigid`: rigid contact (module docstring), irr_d1, irr_d2 the irregularities' first and
+    second x-derivatives (as irr; read only with `rigid`).
     Returns (time, Q, Y, offset, deck vertical displacement, acceleration, deck lateral displacement,
     acceleration, carbody channels, flange-contact counts, lift-off counts), every out_every steps."""
     n_m, n_v, n_ws = omega.size, mass.size, ws_offset.size
@@ -332,30 +399,46 @@ def integrate3d(
     load_start, load_end, scratch = np.zeros(n_m), np.zeros(n_m), np.zeros(n_m)
     rail = np.zeros(4)
     c_h23 = c_h ** (2.0 / 3.0)
+    # rigid contact only: mean shapes under the wheelsets, their accelerations, the added-mass solve
+    n_rigid = n_ws if rigid else 0
+    psi, psi1, psi2 = np.zeros((n_rigid, n_m)), np.zeros((n_rigid, n_m)), np.zeros((n_rigid, n_m))
+    shape, shape1, shape2, rhs = np.zeros(n_m), np.zeros(n_m), np.zeros(n_m), np.zeros(n_m)
+    h, rows, gram, y_solve = np.zeros(n_rigid), np.zeros((n_rigid, n_m)), np.zeros((n_rigid, n_rigid)), np.zeros(n_rigid)
+    slope, curvature_irr = np.zeros(4), np.zeros(4)
+    wheelset_mass = np.zeros(n_rigid)
+    for j in range(n_rigid):
+        wheelset_mass[j] = mass[ws_dof[j, 1]]
     k_out = 0
-    _positions(x_front0, ws_offset, deck_length, lateral, xb, coefficients, piece, on, phi, scratch)
+    _positions(x_front0, ws_offset, deck_length, lateral, mirrored, xb, coefficients, piece, on, phi, scratch)
     for step in range(n_steps + 1):
         t = step * dt
         front = x_front0 + speed * t
+        if rigid:
+            _rigid_rails(front, speed, q, qd, u, ud, ws_offset, ws_dof, on, xb, coefficients, piece, irr, irr_d1, irr_d2, irr_x0, irr_dx,
+                         psi, psi1, psi2, h, shape, shape1, shape2, rail, slope, curvature_irr)  # fmt: skip
         for i in range(n_v):
             force_v[i] = gravity[i]
         _csr_force(k_indptr, k_indices, k_data, u, force_v)
         _csr_force(c_indptr, c_indices, c_data, ud, force_v)
-        _contact_forces(front, speed, lateral, mirrored, q, qd, u, ud, force_v, ws_offset, ws_dof, b0, r0,
-                        on, phi, irr, irr_x0, irr_dx,
-                        e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature,
-                        Q, Y, offset, flange, touching, work, rail)  # fmt: skip
-        for w in range(n_wh):
-            if flange[w] > 0.0:
-                flange_count[w] += 1
-            if touching[w] == 0.0:
-                lift_count[w] += 1
-        for i in range(n_v):
-            udd[i] = force_v[i] / mass[i]
+        if rigid:
+            _rigid_contact(omega, zeta, q, qd, mass, force_v, ws_dof, on, psi, h, wheelset_mass, rhs, rows, gram, y_solve, qdd, udd, Q, Y)
+        else:
+            _contact_forces(front, speed, lateral, mirrored, q, qd, u, ud, force_v, ws_offset, ws_dof, b0, r0,
+                            on, phi, irr, irr_x0, irr_dx,
+                            e, gamma, radius, y0, dy, c_h, c_h23, k11, k22, k23, k33, mu, curvature,
+                            Q, Y, offset, flange, touching, work, rail)  # fmt: skip
+            for w in range(n_wh):
+                if flange[w] > 0.0:
+                    flange_count[w] += 1
+                if touching[w] == 0.0:
+                    lift_count[w] += 1
+            for i in range(n_v):
+                udd[i] = force_v[i] / mass[i]
         if step % out_every == 0 and k_out < n_out:
-            _modal_load(Q, Y, on, phi, lateral, load_start)
-            for m in range(n_m):  # the modal accelerations are output only
-                qdd[m] = load_start[m] - 2.0 * zeta[m] * omega[m] * qd[m] - omega[m] * omega[m] * q[m]
+            if not rigid:  # (rigid contact solved for q'')
+                _modal_load(Q, Y, on, phi, lateral, mirrored, load_start)
+                for m in range(n_m):  # the modal accelerations are output only
+                    qdd[m] = load_start[m] - 2.0 * zeta[m] * omega[m] * qd[m] - omega[m] * omega[m] * q[m]
             t_out[k_out] = t
             q_out[:, k_out], y_out[:, k_out], off_out[:, k_out] = Q, Y, offset
             _deck_points(point_v, q, qdd, dv_out, av_out, k_out)
@@ -368,9 +451,9 @@ def integrate3d(
             Q_mid[w] = Q[w] if step == 0 else 1.5 * Q[w] - 0.5 * Q_prev[w]
             Y_mid[w] = Y[w] if step == 0 else 1.5 * Y[w] - 0.5 * Y_prev[w]
             Q_prev[w], Y_prev[w] = Q[w], Y[w]
-        _positions(front + speed * dt, ws_offset, deck_length, lateral, xb, coefficients, piece, next_on, next_phi, scratch)
-        _modal_load(Q_mid, Y_mid, on, phi, lateral, load_start)
-        _modal_load(Q_mid, Y_mid, next_on, next_phi, lateral, load_end)
+        _positions(front + speed * dt, ws_offset, deck_length, lateral, mirrored, xb, coefficients, piece, next_on, next_phi, scratch)
+        _modal_load(Q_mid, Y_mid, on, phi, lateral, mirrored, load_start)
+        _modal_load(Q_mid, Y_mid, next_on, next_phi, lateral, mirrored, load_end)
         modal_step(q, qd, load_start, load_end, propagator)
         zhai_step(u, ud, udd, udd_prev, dt, step == 0)
         phi, next_phi = next_phi, phi

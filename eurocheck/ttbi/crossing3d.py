@@ -33,12 +33,13 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.interpolate
 import scipy.sparse
 
 from eurocheck.interrupts import deferred_interrupts
 from eurocheck.ttbi import _kernel, _kernel3d
 from eurocheck.ttbi.errors3d import CrossingNotCompleted, TTBI3DError
-from eurocheck.ttbi.states3d import curve_loads, curving_start, static_state_3d, static_wheel_loads
+from eurocheck.ttbi.states3d import curve_loads, curving_start, static_state_3d, static_state_on_rails, static_wheel_loads
 
 STEP_FRACTION = 1.0 / 40.0
 DAMPING_FRACTION = 0.25
@@ -323,6 +324,7 @@ def crossing3d(
     curve: Curve | None = None,
     track=None,
     track_moving_start: bool = True,
+    rigid: bool = False,
 ) -> Crossing3DResult:
     """Simulate the train from `approach` metres before the deck (its first wheelset) until its
     last is `approach` metres past it (or for `duration` seconds), from the static state or from
@@ -343,12 +345,21 @@ def crossing3d(
     before it is moved onto the rails) and the step is also the track's (`track3d.track_time_step_3d`).
     The deflection moves with the train: every track node starts at -V dw/dx (`track_moving_start`;
     False starts the track at rest, as the vertical-plane model does, which adds a start transient
-    of several per cent of the wheel loads there)."""
+    of several per cent of the wheel loads there).
+
+    `rigid`: rigid contact (`_kernel3d` module docstring: each wheelset follows the mean height of
+    its rails, for validation against moving masses), for wheelsets without lateral, roll and yaw
+    DOFs on rigid rails and straight track; the contact tables are not read, the static state has
+    the wheelsets on the level rails (`states3d.static_state_on_rails`)."""
     if speed <= 0:
         raise TTBI3DError("the speed must be positive")
     points = np.atleast_1d(np.asarray(points, dtype=float))
-    u_static = static_state_3d(vehicle, contact)
-    Q0 = static_wheel_loads(vehicle, contact, u_static)
+    if rigid:
+        _check_rigid(vehicle, curve, track)
+        u_static, Q0 = static_state_on_rails(vehicle)
+    else:
+        u_static = static_state_3d(vehicle, contact)
+        Q0 = static_wheel_loads(vehicle, contact, u_static)
     gravity, curvature = vehicle.gravity, 0.0
     if curve is not None:
         gravity, curvature = curve_loads(vehicle, curve, speed), curve.curvature
@@ -360,7 +371,7 @@ def crossing3d(
         u, ud = (np.array(state, dtype=float) for state in initial_state)
     if track is not None:
         return _crossing_on_track(bridge, vehicle, contact, speed, points, irregularities, approach, time_step, out_every, duration, u, ud, Q0, gravity, curvature, track, initial_state is None, track_moving_start)
-    dt = time_step if time_step is not None else time_step_3d(vehicle, contact, speed, Q0)
+    dt = time_step if time_step is not None else time_step_3d(vehicle, flat_contact(0.0, float(vehicle.r0[0])) if rigid else contact, speed, Q0)
     route = 2 * approach + bridge.deck_length + vehicle.length
     n_steps = int(np.ceil((route / speed if duration is None else duration) / dt))
     stride = out_every if out_every is not None else max(1, int(np.floor(1.0 / (2000.0 * dt))))
@@ -381,12 +392,32 @@ def crossing3d(
             vehicle.mass.astype(float), K.indptr.astype(np.int64), K.indices.astype(np.int64), K.data.astype(float), C.indptr.astype(np.int64), C.indices.astype(np.int64), C.data.astype(float), np.asarray(gravity, dtype=float),
             vehicle.wheelset_offsets.astype(float), np.ascontiguousarray(vehicle.wheelset_dofs, dtype=np.int64), vehicle.b0.astype(float), vehicle.r0.astype(float),
             c.e, c.gamma, c.radius, float(c.y0), float(c.dy), c.c_h, c.k11, c.k22, c.k23, c.k33, float(c.mu), curvature,
-            irr, float(irregularities.x0), float(irregularities.dx),
+            irr, float(irregularities.x0), float(irregularities.dx), bool(rigid), *_derivatives(irregularities, rigid),
             float(speed), x_front0, dt, n_steps, stride,
             point_v, point_l, channels[0], channels[1],
             np.zeros(bridge.omega.size), np.zeros(bridge.omega.size), u, ud,
         )  # fmt: skip
     return _result(out, vehicle, contact, speed, x_front0, Q0, dt, u)
+
+
+def _check_rigid(vehicle: Vehicle3D, curve: Curve | None, track) -> None:
+    if np.any(vehicle.wheelset_dofs[:, [0, 2, 3]] >= 0):
+        raise TTBI3DError("rigid contact holds wheelsets without lateral, roll and yaw freedoms only")
+    if track is not None or (curve is not None and curve.curvature != 0.0):
+        raise TTBI3DError("rigid contact is available on rigid rails and straight track only")
+
+
+def _derivatives(irregularities: RailIrregularities, rigid: bool) -> tuple[np.ndarray, np.ndarray]:
+    """The irregularities' first and second x-derivatives (4, n) for rigid contact, from the
+    cubic spline through the samples; placeholders the kernel does not read otherwise."""
+    if not rigid:
+        return np.zeros((4, 2)), np.zeros((4, 2))
+    rows = irregularities.arrays()
+    if rows.shape[1] < 2:
+        return np.zeros_like(rows), np.zeros_like(rows)
+    x = irregularities.x0 + irregularities.dx * np.arange(rows.shape[1])
+    spline = scipy.interpolate.CubicSpline(x, rows, axis=1)
+    return np.ascontiguousarray(spline(x, 1)), np.ascontiguousarray(spline(x, 2))
 
 
 def _result(out, vehicle, contact, speed, x_front0, Q0, dt, u) -> Crossing3DResult:

@@ -1,8 +1,10 @@
-"""The errors of the 3D crossing (`crossing3d`, `states3d`, `track3d`)."""
+"""The errors of the coupled crossing (`simulate`, `crossing3d`, `states3d`, `track3d`)."""
 
 from __future__ import annotations
 
-from eurocheck.ttbi.simulate import TTBIError
+
+class TTBIError(RuntimeError):
+    """The coupled simulation could not be completed."""
 
 
 class TTBI3DError(TTBIError):

@@ -20,6 +20,8 @@ import scipy.interpolate
 from eurocheck.bridges.modal import ModalBridge
 from eurocheck.interrupts import deferred_interrupts
 from eurocheck.ttbi import _kernel, _track_kernel
+from eurocheck.ttbi.errors3d import TTBIError
+from eurocheck.ttbi.crossing3d import Bridge3D, RailIrregularities, Vehicle3D, crossing3d, flat_contact, from_vertical
 from eurocheck.ttbi.irregularity import FADE_IN, smoothstep
 from eurocheck.ttbi.track import TrackModel, rail_height, stable_time_step, static_deflection
 from eurocheck.ttbi.track import mesh as track_mesh
@@ -28,14 +30,13 @@ from eurocheck.ttbi.vehicles import VehicleTrain
 #: Hertz constant of a 0.43 m wheel on a UIC60 rail, Zhai's G = 3.86 R^-0.115 1e-8 m/N^(2/3),
 #: C_H = G^-1.5 (shared/domain/models.md [public, verify]).
 WHEEL_RADIUS = 0.43  # [m]
+#: Half the distance of the two wheels' contact points (1.5 m standard gauge): where the
+#: vertical-plane model's wheelsets put their two wheels (no lateral or roll freedom reads it).
+RAIL_HALF_SPACING = 0.75  # [m]
 #: Time step: this fraction of the shortest period of the contact or of the suspensions (the bridge's
 #: modes are integrated exactly over each step and set no limit).
 STEP_FRACTION = 1.0 / 40.0
 MAX_STEP = 5e-4  # [s]
-
-
-class TTBIError(RuntimeError):
-    """The coupled simulation could not be completed."""
 
 
 def hertz_constant(R: float) -> float:
@@ -164,36 +165,33 @@ def crossing(
             raise TTBIError("rigid contact is available with track model 'none' only")
         return _crossing_on_track(bridge, vehicle, speed, points, profile, approach, time_step, out_every, track, duration)
     dt = time_step if time_step is not None else time_step_for(bridge, vehicle, rigid)
-    route = 2 * approach + bridge.deck_length + vehicle.length
-    n_steps = int(np.ceil((route / speed if duration is None else duration) / dt))
-    # output at about 2 kHz at most: enough for the 20 Hz filters and the deck's modes
-    stride = out_every if out_every is not None else max(1, int(np.floor(1.0 / (2000.0 * dt))))
-    mass, _, gravity, Q0 = _vehicle_constants(vehicle)
-    arrays = _vehicle_arrays(vehicle)
-    wheel_dof = arrays["wheel_dof"]
-    wheel_mass = mass[wheel_dof].copy()
     if profile is None:
         profile = Profile(-approach - 1.0, 1.0, np.zeros(4))
-    r1, r2 = profile.derivatives()
+    zero = np.zeros_like(profile.r)
+    rails = RailIrregularities(profile.x0, profile.dx, profile.r, profile.r, zero, zero)
     u = static_state(vehicle, rigid)
-    ud = np.zeros_like(u)
-    q = np.zeros(bridge.n_modes)
-    qd = np.zeros_like(q)
-    x_front0 = -approach
-    samples = _kernel.allocate_samples(n_steps, stride, wheel_dof.size, np.atleast_1d(points).size, len(vehicle.pivots))
-    with deferred_interrupts():  # a Ctrl-C inside compiled code can crash the process
-        _kernel.integrate(
-            bridge.angular_frequencies, bridge.damping_ratios, _kernel.modal_propagator(bridge.angular_frequencies, bridge.damping_ratios, dt), bridge.shapes.breakpoints, np.ascontiguousarray(bridge.shapes.coefficients.transpose(1, 2, 0)), bridge.deck_length,
-            mass, gravity, arrays["s_up_b"], arrays["s_up_p"], arrays["s_up_lev"], arrays["s_lo_b"], arrays["s_lo_p"], arrays["s_lo_lev"], arrays["s_k"], arrays["s_c"],
-            wheel_dof, vehicle.wheel_offsets, wheel_mass,
-            bool(rigid), hertz_constant(WHEEL_RADIUS),
-            profile.r, r1, r2, profile.x0, profile.dx,
-            float(speed), x_front0, dt, n_steps, stride,
-            np.ascontiguousarray(bridge.mode_shapes(np.atleast_1d(points))), arrays["pivot_b"], arrays["pivot_p"], arrays["pivot_lev"],
-            q, qd, u, ud,
-            *samples,
-        )  # fmt: skip
-    return _result(vehicle, speed, x_front0, dt, Q0, *samples)
+    # the 3D model with its lateral freedoms absent: each wheel a wheelset of two wheels on flat
+    # treads, each with half the Hertz constant (the same approach gives half the force)
+    result = crossing3d(
+        vertical_plane_bridge(bridge), _vehicle_3d(vehicle), flat_contact(0.5 * hertz_constant(WHEEL_RADIUS), WHEEL_RADIUS), speed, points, rails,
+        approach=approach, time_step=dt, out_every=out_every, duration=duration, initial_state=(u, np.zeros_like(u)), rigid=rigid,
+    )  # fmt: skip
+    Q0 = _vehicle_constants(vehicle)[3]
+    return CrossingResult(
+        time=result.time, speed=float(speed), x_front0=result.x_front0, wheel_forces=result.Q[0::2] + result.Q[1::2], static_wheel_loads=Q0,
+        deck_displacement=result.deck_vertical, deck_acceleration=result.deck_vertical_acceleration, carbody_acceleration=result.carbody_vertical,
+        lift_off_steps=result.lift_off_steps[0::2], time_step=dt, wheel_offsets=vehicle.wheel_offsets, pivot_offsets=np.array([at for _, at in vehicle.pivots]),
+    )  # fmt: skip
+
+
+def vertical_plane_bridge(bridge: ModalBridge) -> Bridge3D:
+    """The bridge as the vertical-plane model sees it: its centreline shapes under both rails, no
+    lateral ones (torsion and lateral modes, where the bridge has them, keep their centreline
+    shapes, as one averaged rail meets them)."""
+    coefficients = np.ascontiguousarray(bridge.shapes.coefficients.transpose(1, 2, 0))
+    rails = np.zeros((4, *coefficients.shape))
+    rails[0] = rails[1] = coefficients
+    return Bridge3D(bridge.angular_frequencies, bridge.damping_ratios, bridge.shapes.breakpoints, rails, bridge.deck_length, False)
 
 
 def faded_profile(x: np.ndarray, r: np.ndarray) -> Profile:
@@ -290,6 +288,19 @@ def _vehicle_constants(vehicle: VehicleTrain) -> tuple[np.ndarray, np.ndarray, n
         return mass, K, vehicle.gravity(), vehicle.static_wheel_loads()
 
     return _remembered(vehicle, "constants", compute)
+
+
+def _vehicle_3d(vehicle: VehicleTrain) -> Vehicle3D:
+    """The vehicle as the 3D model's (`crossing3d.from_vertical`), once per vehicle object."""
+    held = _PER_VEHICLE_3D.get(id(vehicle))
+    if held is None or held[0]() is not vehicle:
+        forget = lambda _, k=id(vehicle): _PER_VEHICLE_3D.pop(k, None)  # noqa: E731
+        held = _PER_VEHICLE_3D[id(vehicle)] = (weakref.ref(vehicle, forget), from_vertical(vehicle, RAIL_HALF_SPACING, WHEEL_RADIUS))
+    return held[1]
+
+
+#: `_vehicle_3d`'s vehicles, by id of the vertical-plane vehicle (its arrays are read, never written, by crossing3d)
+_PER_VEHICLE_3D: dict[int, tuple[weakref.ref, Vehicle3D]] = {}
 
 
 def _static_track(mesh_span: tuple, track, vehicle: VehicleTrain, wheel_x0: np.ndarray, Q0: np.ndarray) -> tuple:

@@ -111,6 +111,20 @@ def static_state_3d(vehicle: Vehicle3D, contact: ContactTables) -> np.ndarray:
     raise TTBI3DError("no static equilibrium of the vehicle found")
 
 
+def static_state_on_rails(vehicle: Vehicle3D) -> tuple[np.ndarray, np.ndarray]:
+    """Rigid contact: the vehicle at rest with every wheelset on level rails (z = 0; no lateral,
+    roll or yaw DOF), the other DOFs in equilibrium with the suspensions [m, rad], and the static
+    load of each wheel, half its wheelset's reaction [N] (left, right of each wheelset)."""
+    K = vehicle.stiffness.tocsr()
+    held = vehicle.wheelset_dofs[:, 1]
+    free = np.setdiff1d(np.arange(vehicle.mass.size), held)
+    u = np.zeros(vehicle.mass.size)
+    if free.size:
+        u[free] = scipy.sparse.linalg.spsolve(K[free][:, free].tocsc(), vehicle.gravity[free])
+    reaction = vehicle.gravity - K @ u
+    return u, np.repeat(0.5 * reaction[held], 2)
+
+
 def _steady_contacts(vehicle: Vehicle3D, contact: ContactTables, curvature: float):
     """The function Q -> contact forces on every wheelset's (y, z, roll, yaw) at rest in the
     track-following frame (every velocity zero, rails undisplaced), Q (n_wheelsets, 4) their DOF
