@@ -1,7 +1,7 @@
 """The first-run compilation of the numba kernels, announced on the terminal with its time.
 
-The kernels (eurocheck/solver/_modal_kernels.py, eurocheck/ttbi/_kernel.py, _track_kernel.py)
-are compiled by numba on their first call and cached on disk (`cache=True`: in the __pycache__
+The kernels (eurocheck/solver/_modal_kernels.py, eurocheck/ttbi/_kernel3d.py, _track_kernel3d.py
+and the helpers they call, `kernel_cache.KERNEL_SOURCES`) are compiled by numba on their first call and cached on disk (`cache=True`: in the __pycache__
 folder next to the kernel file, or in NUMBA_CACHE_DIR when it is set); later runs load them from
 the cache. numba raises its "numba:compile" event only after it has looked in the cache and found
 nothing, just before it compiles: `announced_compilation` listens to that event, says once that

@@ -98,9 +98,11 @@ def symmetric_smooth_run(case, model, approach: float):
 def test_track_alone_reproduces_the_vertical_plane_track_model(case):
     """Flat treads (no conicity, no creep, each wheel half the vertical model's Hertz constant) and
     the track started at rest as the vertical model starts it: over the first 0.3 s on the approach
-    the 3D wheelset loads equal the vertical-plane model's on the ballastless track
-    (simulate.crossing, D5.1 track, seed 002 Tables 2-4) to 1e-9: two half rails on half fasteners
-    over one slab are the whole-track rail of the vertical model under symmetric loads."""
+    the 3D HSLM-A3's wheelset loads equal the vertical-plane model's on the ballastless track
+    (simulate.crossing, D5.1 track, seed 002 Tables 2-4) to 1e-9: the vertical-plane train (bounce
+    and pitch only, both wheels of a wheelset mirrored) and the 3D train with its lateral, roll and
+    yaw freedoms at rest on the same two-rail track. (Until commit 6852a13 the reference was the
+    vertical model's own whole-track kernel, which this comparison matched to 1e-9 too.)"""
     reference, _, wheelset = flat_tread_runs(case, ballastless_d51(), APPROACH, 0.3)
     assert np.abs(wheelset - reference.wheel_forces).max() < 1e-9 * reference.wheel_forces.max()
     assert np.ptp(reference.wheel_forces[0]) > 0.01 * reference.wheel_forces[0, 0]  # the start transient both share

@@ -65,10 +65,11 @@ def test_track_alone_reproduces_the_vertical_plane_ballasted_track_over_the_deck
     """Flat treads (no conicity, no creep, each wheel half the vertical model's Hertz constant), the
     track started at rest as the vertical model starts it, HSLM-A3 at 390 km/h from 10 m before
     the deck for 0.4 s (the first eight wheelsets on the deck): the 3D wheelset loads and the deck
-    displacement equal the vertical-plane model's on the ballasted track (simulate.crossing) to
-    1e-9, with the ballast sprung on the deck (the preset) and with it moving with the deck (seed
-    003's arrangement): two rails on half pads, half sleepers and half ballast blocks are the
-    vertical model's whole track under symmetric loads, and the deck takes the same load."""
+    displacement equal the vertical-plane model's on the ballasted track (simulate.crossing: the
+    vertical-plane train, both wheels of a wheelset mirrored, on the same two-rail track) to 1e-9,
+    with the ballast sprung on the deck (the preset) and with it moving with the deck (seed 003's
+    arrangement). (Until commit 6852a13 the reference was the vertical model's own whole-track
+    kernel, which this comparison matched to 1e-9 too.)"""
     model = dataclasses.replace(ballasted_zhai(), ballast_moves_with_deck=with_deck)
     reference, result, wheelset = flat_tread_runs(case, model, APPROACH, 0.4)
     assert np.abs(wheelset - reference.wheel_forces).max() < 1e-9 * reference.wheel_forces.max()

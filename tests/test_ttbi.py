@@ -135,7 +135,8 @@ def test_static_rail_deflection_on_discrete_supports():
     import scipy.linalg
 
     from eurocheck.bridges.fe_beam import BeamMesh, assemble, unit_load_vector
-    from eurocheck.ttbi.track import ballasted_zhai, mesh, rail_height, static_deflection
+    from eurocheck.ttbi.track import ballasted_zhai, mesh
+    from eurocheck.ttbi.track3d import R_Z_LEFT, rail_at, static_track_3d, track_3d
 
     model = ballasted_zhai()
     s = model.spacing
@@ -149,8 +150,9 @@ def test_static_rail_deflection_on_discrete_supports():
     support_dofs = 2 * np.arange(0, x.size, per_bay)
     K[support_dofs, support_dofs] += k
     for at in (0.0, s / 2):
-        z, theta = static_deflection(track, np.array([at]), np.array([Q]))
-        ours = rail_height(track, z[: track.n], theta, at)
+        two_rails = track_3d(model, -30.0, 30.0, 1.0)
+        w, theta = static_track_3d(two_rails, np.array([at]), np.array([Q / 2, Q / 2]), np.zeros(2))
+        ours = rail_at(two_rails, w, theta, R_Z_LEFT, at)
         reference = Q * (unit_load_vector(fe, at) @ scipy.linalg.solve(K, unit_load_vector(fe, at)))
         assert ours == pytest.approx(reference, rel=5e-3 if at == 0.0 else 2e-2)
         k_f = k / s

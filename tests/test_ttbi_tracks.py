@@ -16,7 +16,8 @@ from eurocheck.config.loader import load
 from eurocheck.errors import InputError
 from eurocheck.ttbi.outputs import track_model
 from eurocheck.ttbi.simulate import crossing
-from eurocheck.ttbi.track import TRACK_MODELS, mesh, rail_height, static_deflection
+from eurocheck.ttbi.track import TRACK_MODELS, mesh
+from eurocheck.ttbi.track3d import R_Z_LEFT, rail_at, static_track_3d, track_3d
 from eurocheck.ttbi.track_keys import TRACK_KEYS, user_track
 from eurocheck.ttbi.vehicles import sprung_mass_train
 
@@ -122,15 +123,21 @@ def test_slab_mass_per_length_follows_the_spacing():
     assert user_track("ballastless", {"support_spacing": 0.65})[0].m2 == pytest.approx(2400 * 0.96 * 0.65)
 
 
+def rail_deflection(model, start: float, end: float, deck_length: float, x: float, Q: float) -> float:
+    """The rails' static deflection at x [m] under a wheelset's load Q [N] (half on each rail) on
+    the track from start to end [m], a rigid deck of deck_length [m] at 0 (`track3d`)."""
+    track = track_3d(model, start, end, deck_length)
+    w, theta = static_track_3d(track, np.array([x]), np.array([Q / 2, Q / 2]), np.zeros(2))
+    return rail_at(track, w, theta, R_Z_LEFT, x)
+
+
 def test_user_track_rail_deflection_against_the_winkler_beam():
     """Static rail deflection under Q = 100 kN on a user track (soft pads 40 MN/m per support),
     against the Winkler beam w0 = Q beta / (2 k_f) with k the three layers in series (Hetenyi 1946):
     within the 15 % of the discrete-support test in test_ttbi, and here within 1 % (beta s = 0.58;
     the difference is 0.1 %)."""
     model, _, _ = user_track("ballasted", {"pad_stiffness_per_support": 40e6})
-    track = mesh(model, -30.0, 30.0, 1.0)
-    z, theta = static_deflection(track, np.array([0.0]), np.array([100e3]))
-    ours = rail_height(track, z[: track.n], theta, 0.0)
+    ours = rail_deflection(model, -30.0, 30.0, 1.0, 0.0, 100e3)
     closed = _winkler_w0(100e3, _series(model.k1, model.k2, model.k3), model.spacing, model.rail_bending_stiffness)
     assert ours == pytest.approx(closed, rel=0.01)
 
@@ -142,14 +149,12 @@ def test_ballast_moving_with_the_deck_leaves_pads_and_ballast_on_the_deck():
     model, _, _ = user_track("ballasted", {"pad_stiffness_per_support": 40e6, "ballast_on_deck": "with_deck"})
     track = mesh(model, -30.0, 90.0, 60.0)
     assert track.rigid_ballast.sum() == track.on_bridge.sum() > 0
-    z, theta = static_deflection(track, np.array([30.0]), np.array([100e3]))
-    ours = rail_height(track, z[: track.n], theta, 30.0)
+    ours = rail_deflection(model, -30.0, 90.0, 60.0, 30.0, 100e3)
     closed = _winkler_w0(100e3, _series(model.k1, model.k2), model.spacing, model.rail_bending_stiffness)
     assert ours == pytest.approx(closed, rel=0.01)
-    sprung = mesh(dataclasses.replace(model, ballast_moves_with_deck=False), -30.0, 90.0, 60.0)
-    z, theta = static_deflection(sprung, np.array([30.0]), np.array([100e3]))
+    sprung = rail_deflection(dataclasses.replace(model, ballast_moves_with_deck=False), -30.0, 90.0, 60.0, 30.0, 100e3)
     closed = _winkler_w0(100e3, _series(model.k1, model.k2, model.k3), model.spacing, model.rail_bending_stiffness)
-    assert rail_height(sprung, z[: sprung.n], theta, 30.0) == pytest.approx(closed, rel=0.01)
+    assert sprung == pytest.approx(closed, rel=0.01)
 
 
 def test_approach_slab_changes_the_support_over_its_length_only():
@@ -170,8 +175,7 @@ def test_approach_slab_changes_the_support_over_its_length_only():
     np.testing.assert_allclose(track.k3[~zone], model.k3)
     for name in ("k1", "c1", "m2", "k2", "c2", "c3"):
         np.testing.assert_allclose(getattr(track, name), getattr(model, name))
-    z, theta = static_deflection(track, np.array([-20.0]), np.array([100e3]))
-    ours = rail_height(track, z[: track.n], theta, -20.0)
+    ours = rail_deflection(model, -80.0, 105.0, 24.0, -20.0, 100e3)
     closed = _winkler_w0(100e3, _series(model.k1, model.k2, 0.5 * model.k3), model.spacing, model.rail_bending_stiffness)
     assert ours == pytest.approx(closed, rel=0.01)
 

@@ -63,40 +63,6 @@ def _dot(a, b):
 
 
 @callee
-def _profile(r, r1, r2, x0, dx, x):
-    """Irregularity and its derivatives, linear between samples (zero outside the profile)."""
-    s = (x - x0) / dx
-    i = int(math.floor(s))
-    if i < 0 or i >= r.size - 1:
-        return 0.0, 0.0, 0.0
-    f = s - i
-    return r[i] + f * (r[i + 1] - r[i]), r1[i] + f * (r1[i + 1] - r1[i]), r2[i] + f * (r2[i + 1] - r2[i])
-
-
-@callee
-def suspension_forces(u, ud, gravity, s_up_b, s_up_p, s_up_lev, s_lo_b, s_lo_p, s_lo_lev, s_k, s_c, force_v):
-    """Gravity plus every suspension's force on the vehicle DOFs (upper point compression positive)."""
-    for i in range(force_v.size):
-        force_v[i] = gravity[i]
-    for s in range(s_k.size):
-        comp = u[s_up_b[s]] - u[s_lo_b[s]]
-        rate = ud[s_up_b[s]] - ud[s_lo_b[s]]
-        if s_up_p[s] >= 0:
-            comp += s_up_lev[s] * u[s_up_p[s]]
-            rate += s_up_lev[s] * ud[s_up_p[s]]
-        if s_lo_p[s] >= 0:
-            comp -= s_lo_lev[s] * u[s_lo_p[s]]
-            rate -= s_lo_lev[s] * ud[s_lo_p[s]]
-        f = s_k[s] * comp + s_c[s] * rate
-        force_v[s_up_b[s]] -= f
-        if s_up_p[s] >= 0:
-            force_v[s_up_p[s]] -= f * s_up_lev[s]
-        force_v[s_lo_b[s]] += f
-        if s_lo_p[s] >= 0:
-            force_v[s_lo_p[s]] += f * s_lo_lev[s]
-
-
-@callee
 def zhai_step(x, v, a, a_prev, dt, first):
     """One step of Zhai's scheme for every DOF of (x, v) with accelerations a (now) and a_prev."""
     psi = 0.0 if first else PSI
@@ -105,32 +71,6 @@ def zhai_step(x, v, a, a_prev, dt, first):
         x[i] += v[i] * dt + ((0.5 + psi) * a[i] - psi * a_prev[i]) * dt * dt
         v[i] += ((1.0 + phi) * a[i] - phi * a_prev[i]) * dt
         a_prev[i] = a[i]
-
-
-def allocate_samples(n_steps, out_every, n_wheels, n_points, n_pivots):
-    """Output arrays of a run of n_steps steps sampled every out_every (numpy, before the kernel:
-    no array-creation code to compile): time, wheel forces, deck displacement and acceleration,
-    carbody acceleration, and the per-wheel count of steps off the rail."""
-    n_out = n_steps // out_every + 1
-    deck = np.zeros((n_points, n_out)), np.zeros((n_points, n_out))
-    return np.zeros(n_out), np.zeros((n_wheels, n_out)), *deck, np.zeros((n_pivots, n_out)), np.zeros(n_wheels, dtype=np.int64)
-
-
-@callee
-def record_sample(k, t, contact, point_phi, q, qdd, udd, pivot_b, pivot_p, pivot_lev, t_out, f_out, d_out, a_out, c_out):
-    """Store sample k: contact forces, the deck at the points (modal superposition), the carbody
-    acceleration at the pivots."""
-    t_out[k] = t
-    for w in range(contact.size):
-        f_out[w, k] = contact[w]
-    for p in range(point_phi.shape[0]):
-        d_out[p, k] = _dot(point_phi[p], q)
-        a_out[p, k] = _dot(point_phi[p], qdd)
-    for c in range(pivot_b.size):
-        value = udd[pivot_b[c]]
-        if pivot_p[c] >= 0:
-            value += pivot_lev[c] * udd[pivot_p[c]]
-        c_out[c, k] = value
 
 
 def _expm4(A):

@@ -1,6 +1,8 @@
 """Compiled 3D crossing on the two-rail track (see `eurocheck.ttbi.track3d`): the vehicles and the
-wheel-rail contact of `_kernel3d`, the rails, the slab and the sleepers of `_track_kernel` (Hermite
-chains with statically condensed rotations, Zhai's explicit step), the bridge's exact modal step.
+wheel-rail contact of `_kernel3d`, the rails, the slab and the sleepers as beams of `_track_kernel`
+(Hermite chains with statically condensed rotations, Zhai's explicit step), the bridge's exact
+modal step. The vertical-plane model's crossings on a track run here too (`simulate`: its
+wheelsets mirrored, the lateral rows at rest).
 
 Track DOFs, one flat array `w` of rows x n values (n rail nodes x0 + j s), z down, y right
 positive (the frame of `_kernel3d`). The first four rows: vertical left rail, vertical right rail,
@@ -10,8 +12,7 @@ lateral left rail, lateral right rail (R_Z_LEFT .. R_Y_RIGHT), each a beam on it
 - ballastless (SLAB_ROWS = 5): the vertical slab (SLAB). Off the deck the vertical fasteners of
   both rails stand on it (a beam on the subgrade k_s, c_s), the lateral ones on rigid ground; on
   the deck the fasteners' base is the deck at their rail (the four rail shapes at the node), and
-  the slab's deck nodes move with the deck (the mean of the two rails' vertical shapes), as in
-  the vertical model.
+  the slab's deck nodes move with the deck (the mean of the two rails' vertical shapes).
 - ballasted (BALLASTED_ROWS = 9): under each rail seat half the sleeper (SLEEPER_LEFT,
   SLEEPER_RIGHT: the rigid sleeper's bounce and roll), on the ballast k_b, c_b, a ballast block
   (BALLAST_LEFT, BALLAST_RIGHT) on the sub-ballast k_s, c_s; the sleeper's lateral motion
@@ -26,8 +27,8 @@ On the deck the forces of the lowest springs are the bridge's modal loads.
 Per wheel: the rail's z and y at the wheel by Hermite interpolation of its rail's nodal deflections
 and (last solved) rotations, plus the irregularities; the rail's lateral velocity in the creepages
 linear between the nodes; the wheel's Q and Y onto its rail's nodes as work-equivalent forces and
-moments. The modal load is taken at the step's midpoint (1.5 f - 0.5 f-) and held over the step,
-as `_track_kernel.integrate_track` does.
+moments. The modal load is taken at the step's midpoint (1.5 f - 0.5 f-) and held over the step
+(`_kernel` module docstring).
 """
 
 from __future__ import annotations

@@ -1,14 +1,21 @@
-"""One train crossing a bridge at one speed, vehicles and bridge coupled through the wheels.
+"""One train crossing a bridge at one speed in the vertical plane, vehicles and bridge coupled
+through the wheels.
 
-The bridge enters as its modes (any eurocheck bridge type: `ModalBridge`); the track model
-"none" puts the wheels on the deck line (and on rigid ground before and after the deck). The
-wheel-rail contact is Hertzian and one-sided (F = C_H delta^1.5, zero when the wheel lifts off,
-which is counted), or rigid (the wheel follows the rail: for validation). Every vehicle starts on
-level track in static equilibrium: the irregularity profile begins where the first wheel
-stands at the start and fades in over its first `FADE_IN` metres, so that the start adds no
-transient and every wheel meets the profile the same distance before the deck.
+The vertical-plane model is the 3D model (`crossing3d`) with the lateral, roll and yaw freedoms
+absent: the vehicle's bounce and pitch DOFs as they are (`crossing3d.from_vertical`), each wheel a
+wheelset of two wheels on flat treads, each with half the Hertz constant (`_flat_treads`), the
+profile under both rails, the bridge's centreline shapes under both rails (`vertical_plane_bridge`).
+The results are the wheelsets' sums (`_vertical_result`). The bridge enters as its modes (any
+eurocheck bridge type: `ModalBridge`); the track model "none" puts the wheels on the deck line
+(and on rigid ground before and after the deck), a `TrackModel` runs as the two-rail track whose
+lateral rows stay at rest. The wheel-rail contact is Hertzian and one-sided (F = C_H delta^1.5,
+zero when the wheel lifts off, which is counted), or rigid (the wheel follows the rail: for
+validation). Every vehicle starts on level track in static equilibrium: the irregularity profile
+begins where the first wheel stands at the start and fades in over its first `FADE_IN` metres,
+so that the start adds no transient and every wheel meets the profile the same distance before
+the deck; a track starts at rest under the static wheel loads. The step is this model's own
+(`time_step_for`, on a track also `track.stable_time_step`).
 """
-
 from __future__ import annotations
 
 import weakref
@@ -18,12 +25,10 @@ import numpy as np
 import scipy.interpolate
 
 from eurocheck.bridges.modal import ModalBridge
-from eurocheck.interrupts import deferred_interrupts
-from eurocheck.ttbi import _kernel, _track_kernel
 from eurocheck.ttbi.errors3d import TTBIError
 from eurocheck.ttbi.crossing3d import Bridge3D, RailIrregularities, Vehicle3D, crossing3d, flat_contact, from_vertical
 from eurocheck.ttbi.irregularity import FADE_IN, smoothstep
-from eurocheck.ttbi.track import TrackModel, rail_height, stable_time_step, static_deflection
+from eurocheck.ttbi.track import TrackModel, stable_time_step
 from eurocheck.ttbi.track import mesh as track_mesh
 from eurocheck.ttbi.vehicles import VehicleTrain
 
@@ -126,18 +131,15 @@ def _time_step(vehicle: VehicleTrain, rigid: bool) -> float:
     return MAX_STEP if highest <= 0.0 else min(MAX_STEP, STEP_FRACTION * 2 * np.pi / highest)
 
 
-def static_state(vehicle: VehicleTrain, rigid: bool, wheel_heights: np.ndarray | None = None) -> np.ndarray:
-    """Vehicle DOFs in static equilibrium: wheels on the rail (at `wheel_heights`, default level
-    rigid rail) pressed in by the static Hertz compression (Q0 / C_H)^(2/3), or on it with rigid
-    contact [m, rad]."""
+def static_state(vehicle: VehicleTrain, rigid: bool) -> np.ndarray:
+    """Vehicle DOFs in static equilibrium: wheels on the level rigid rail pressed in by the static
+    Hertz compression (Q0 / C_H)^(2/3), or on it with rigid contact [m, rad]."""
     mass, K, f, Q0 = _vehicle_constants(vehicle)
     wheel_dofs = vehicle.dof_index()[0][list(vehicle.wheels)]
     free = np.setdiff1d(np.arange(mass.size), wheel_dofs)
     u = np.zeros(mass.size)
     if not rigid:
         u[wheel_dofs] = (np.maximum(Q0, 0.0) / hertz_constant(WHEEL_RADIUS)) ** (2 / 3)
-    if wheel_heights is not None:
-        u[wheel_dofs] += wheel_heights
     u[free] = np.linalg.solve(K[np.ix_(free, free)], f[free] - K[np.ix_(free, wheel_dofs)] @ u[wheel_dofs])
     return u
 
@@ -165,22 +167,37 @@ def crossing(
             raise TTBIError("rigid contact is available with track model 'none' only")
         return _crossing_on_track(bridge, vehicle, speed, points, profile, approach, time_step, out_every, track, duration)
     dt = time_step if time_step is not None else time_step_for(bridge, vehicle, rigid)
-    if profile is None:
-        profile = Profile(-approach - 1.0, 1.0, np.zeros(4))
-    zero = np.zeros_like(profile.r)
-    rails = RailIrregularities(profile.x0, profile.dx, profile.r, profile.r, zero, zero)
     u = static_state(vehicle, rigid)
-    # the 3D model with its lateral freedoms absent: each wheel a wheelset of two wheels on flat
-    # treads, each with half the Hertz constant (the same approach gives half the force)
     result = crossing3d(
-        vertical_plane_bridge(bridge), _vehicle_3d(vehicle), flat_contact(0.5 * hertz_constant(WHEEL_RADIUS), WHEEL_RADIUS), speed, points, rails,
+        vertical_plane_bridge(bridge), _vehicle_3d(vehicle), _flat_treads(), speed, points, _both_rails(profile, -approach),
         approach=approach, time_step=dt, out_every=out_every, duration=duration, initial_state=(u, np.zeros_like(u)), rigid=rigid,
     )  # fmt: skip
-    Q0 = _vehicle_constants(vehicle)[3]
+    return _vertical_result(result, vehicle)
+
+
+def _flat_treads():
+    """The vertical model's contact as the 3D model's: each wheel a wheelset of two wheels on flat
+    treads, each with half the Hertz constant (the same approach gives half the force)."""
+    return flat_contact(0.5 * hertz_constant(WHEEL_RADIUS), WHEEL_RADIUS)
+
+
+def _both_rails(profile: Profile | None, start: float) -> RailIrregularities:
+    """The vertical profile under both rails (level track from `start` [m] where None)."""
+    if profile is None:
+        profile = Profile(start - 1.0, 1.0, np.zeros(4))
+    zero = np.zeros_like(profile.r)
+    return RailIrregularities(profile.x0, profile.dx, profile.r, profile.r, zero, zero)
+
+
+def _vertical_result(result, vehicle: VehicleTrain) -> CrossingResult:
+    """The 3D crossing of the vertical-plane vehicle as its CrossingResult: each wheelset's two
+    wheels summed (and their one lift-off count: they mirror), the static loads the vertical model's."""
     return CrossingResult(
-        time=result.time, speed=float(speed), x_front0=result.x_front0, wheel_forces=result.Q[0::2] + result.Q[1::2], static_wheel_loads=Q0,
-        deck_displacement=result.deck_vertical, deck_acceleration=result.deck_vertical_acceleration, carbody_acceleration=result.carbody_vertical,
-        lift_off_steps=result.lift_off_steps[0::2], time_step=dt, wheel_offsets=vehicle.wheel_offsets, pivot_offsets=np.array([at for _, at in vehicle.pivots]),
+        time=result.time, speed=result.speed, x_front0=result.x_front0, wheel_forces=result.Q[0::2] + result.Q[1::2],
+        static_wheel_loads=_vehicle_constants(vehicle)[3], deck_displacement=result.deck_vertical,
+        deck_acceleration=result.deck_vertical_acceleration, carbody_acceleration=result.carbody_vertical,
+        lift_off_steps=result.lift_off_steps[0::2], time_step=result.time_step, wheel_offsets=vehicle.wheel_offsets,
+        pivot_offsets=np.array([at for _, at in vehicle.pivots]),
     )  # fmt: skip
 
 
@@ -203,67 +220,24 @@ def faded_profile(x: np.ndarray, r: np.ndarray) -> Profile:
 TRACK_MARGIN = 20.0
 
 
-def _vehicle_arrays(vehicle: VehicleTrain) -> dict:
-    bounce, pitch = vehicle.dof_index()
-    springs = vehicle.suspensions
-    lever = vehicle.lever
-    pivots = vehicle.pivots
-    return dict(
-        s_up_b=np.array([bounce[s.upper] for s in springs], dtype=np.int64),
-        s_up_p=np.array([pitch[s.upper] for s in springs], dtype=np.int64),
-        s_up_lev=np.array([lever(s.upper, s.upper_at) for s in springs]),
-        s_lo_b=np.array([bounce[s.lower] for s in springs], dtype=np.int64),
-        s_lo_p=np.array([pitch[s.lower] for s in springs], dtype=np.int64),
-        s_lo_lev=np.array([lever(s.lower, s.lower_at) for s in springs]),
-        s_k=np.array([s.stiffness for s in springs]),
-        s_c=np.array([s.damping for s in springs]),
-        wheel_dof=bounce[list(vehicle.wheels)].astype(np.int64),
-        pivot_b=np.array([bounce[c] for c, _ in pivots], dtype=np.int64),
-        pivot_p=np.array([pitch[c] for c, _ in pivots], dtype=np.int64),
-        pivot_lev=np.array([lever(c, at) for c, at in pivots]),
-    )
-
-
 def _crossing_on_track(bridge, vehicle, speed, points, profile, approach, time_step, out_every, model: TrackModel, duration=None) -> CrossingResult:
-    route = 2 * approach + bridge.deck_length + vehicle.length
-    x_front0 = -approach
-    mesh_span = (model, x_front0 - vehicle.length - TRACK_MARGIN, x_front0 + route + TRACK_MARGIN, bridge.deck_length)
-    track = track_mesh(*mesh_span)
-    mass, _, gravity, Q0 = _vehicle_constants(vehicle)
-    C_H = hertz_constant(WHEEL_RADIUS)
-    k_contact = float(1.5 * C_H ** (2 / 3) * np.max(Q0) ** (1 / 3))
-    dt = time_step if time_step is not None else min(time_step_for(bridge, vehicle, False), stable_time_step(track, k_contact))
-    n_steps = int(np.ceil((route / speed if duration is None else duration) / dt))
-    stride = out_every if out_every is not None else max(1, int(np.floor(1.0 / (2000.0 * dt))))
-    arrays = _vehicle_arrays(vehicle)
-    # static equilibrium: the track under the static wheel loads (rigid ground: every wheel starts
-    # `approach` metres or more before the deck), the wheels pressed in by the Hertz compression
-    wheel_x0 = x_front0 - vehicle.wheel_offsets
-    z, theta = _static_track(mesh_span, track, vehicle, wheel_x0, Q0)
-    heights = np.array([rail_height(track, z[: track.n], theta, x) for x in wheel_x0])
-    u = static_state(vehicle, False, wheel_heights=heights)
-    if profile is None:
-        profile = Profile(x_front0 - 1.0, 1.0, np.zeros(4))
-    r1, r2 = profile.derivatives()
-    node_phi = np.where(track.on_bridge[:, None], bridge.mode_shapes(np.clip(track.x, 0.0, bridge.deck_length)), 0.0)
-    m = model
-    samples = _kernel.allocate_samples(n_steps, stride, arrays["wheel_dof"].size, np.atleast_1d(points).size, len(vehicle.pivots))
-    with deferred_interrupts():  # a Ctrl-C inside compiled code can crash the process
-        _track_kernel.integrate_track(
-            bridge.angular_frequencies, bridge.damping_ratios, _kernel.modal_propagator(bridge.angular_frequencies, bridge.damping_ratios, dt), np.ascontiguousarray(bridge.mode_shapes(np.atleast_1d(points))),
-            mass, gravity, arrays["s_up_b"], arrays["s_up_p"], arrays["s_up_lev"], arrays["s_lo_b"], arrays["s_lo_p"], arrays["s_lo_lev"], arrays["s_k"], arrays["s_c"],
-            arrays["wheel_dof"], vehicle.wheel_offsets, C_H,
-            profile.r, r1, r2, profile.x0, profile.dx,
-            float(track.x[0]), m.spacing, *_track_kernel.thomas_factors(track.n), _reciprocal(track.m1), m.rail_bending_stiffness, track.k1, track.c1, _reciprocal(track.m2), m.slab_bending_stiffness, track.k2, track.c2, _reciprocal(track.m3), track.k3, track.c3,
-            m.ballasted, np.ascontiguousarray(node_phi), track.on_bridge, track.rigid_slab, track.rigid_ballast,
-            float(speed), x_front0, dt, n_steps, stride, arrays["pivot_b"], arrays["pivot_p"], arrays["pivot_lev"],
-            np.zeros(bridge.n_modes), np.zeros(bridge.n_modes), u, np.zeros_like(u), z, np.zeros_like(z), theta,
-            *samples,
-        )  # fmt: skip
-    return _result(vehicle, speed, x_front0, dt, Q0, *samples)
+    """The crossing on the layered track: the 3D model's two-rail track (`track3d`) under the
+    vertical-plane vehicle, its lateral rows at rest, started at rest under the static wheel loads
+    (the vertical model's start; `crossing3d`'s track_moving_start), at the vertical model's step:
+    its rule and the stability limit of the track (`stable_time_step`, on the same mesh)."""
+    if time_step is None:
+        route = 2 * approach + bridge.deck_length + vehicle.length
+        track = track_mesh(model, -approach - vehicle.length - TRACK_MARGIN, -approach + route + TRACK_MARGIN, bridge.deck_length)
+        k_contact = float(1.5 * hertz_constant(WHEEL_RADIUS) ** (2 / 3) * np.max(_vehicle_constants(vehicle)[3]) ** (1 / 3))
+        time_step = min(time_step_for(bridge, vehicle, False), stable_time_step(track, k_contact))
+    result = crossing3d(
+        vertical_plane_bridge(bridge), _vehicle_3d(vehicle), _flat_treads(), speed, points, _both_rails(profile, -approach),
+        approach=approach, time_step=time_step, out_every=out_every, duration=duration, track=model, track_moving_start=False,
+    )  # fmt: skip
+    return _vertical_result(result, vehicle)
 
 
-#: What `_vehicle_constants` and `_static_track` computed, by id of the vehicle object: (a weak
+#: What `_vehicle_constants` computed, by id of the vehicle object: (a weak
 #: reference to it, {key: arrays}); an entry goes when its vehicle does.
 _PER_VEHICLE: dict[int, tuple[weakref.ref, dict]] = {}
 
@@ -301,34 +275,3 @@ def _vehicle_3d(vehicle: VehicleTrain) -> Vehicle3D:
 
 #: `_vehicle_3d`'s vehicles, by id of the vertical-plane vehicle (its arrays are read, never written, by crossing3d)
 _PER_VEHICLE_3D: dict[int, tuple[weakref.ref, Vehicle3D]] = {}
-
-
-def _static_track(mesh_span: tuple, track, vehicle: VehicleTrain, wheel_x0: np.ndarray, Q0: np.ndarray) -> tuple:
-    """`static_deflection` of `track` (the mesh of `mesh_span`, track_mesh's arguments) under
-    the vehicle's static loads Q0 at wheel_x0, which follow from mesh_span and the vehicle: the
-    same for every speed and profile of a sweep."""
-    return _remembered(vehicle, ("static track", *mesh_span), lambda: static_deflection(track, wheel_x0, Q0))
-
-
-def _reciprocal(mass: np.ndarray) -> np.ndarray:
-    """1 / mass, zero where there is no mass (the kernels multiply rather than divide)."""
-    return np.where(mass > 0.0, 1.0 / np.maximum(mass, 1e-300), 0.0)
-
-
-def _result(vehicle, speed, x_front0, dt, Q0, time, forces, displacement, acceleration, carbody, lift) -> CrossingResult:
-    if not np.all(np.isfinite(forces)):
-        raise TTBIError(f"the integration diverged (time step {dt:.3g} s): reduce the time step")
-    return CrossingResult(
-        time=time,
-        speed=float(speed),
-        x_front0=x_front0,
-        wheel_forces=forces,
-        static_wheel_loads=Q0,
-        deck_displacement=displacement,
-        deck_acceleration=acceleration,
-        carbody_acceleration=carbody,
-        lift_off_steps=lift,
-        time_step=dt,
-        wheel_offsets=vehicle.wheel_offsets,
-        pivot_offsets=np.array([at for _, at in vehicle.pivots]),
-    )

@@ -1,9 +1,10 @@
 """Track models under the wheels: the rail as a beam on discrete supports over layered foundations.
 
-Both rails are modelled together (the vertical plane carries whole axle loads): rail bending
-stiffness and mass, and every support's springs and masses, are those of the whole track cross
-section (twice the per-rail values of the sources). The rail is a chain of lumped masses at the
-supports joined by cubic Hermite beam elements whose rotations are condensed statically (exact
+A `TrackModel` holds the whole track cross section: rail bending stiffness and mass, and every
+support's springs and masses, are those of both rails together (twice the per-rail values of the
+sources). Every crossing runs it as two rails, each with half of them (`track3d`; the
+vertical-plane model's wheelsets press both rails equally). A rail is a chain of lumped masses at
+the supports joined by cubic Hermite beam elements whose rotations are condensed statically (exact
 static bending between the supports, O(n) per step); under it,
 per support: a pad or fastener (k1, c1), a second mass (sleeper, or a node of the slab, itself a
 beam), and for ballasted track a ballast mass on the sub-ballast; the lowest spring stands on
@@ -23,8 +24,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-# scipy.sparse is imported in the function that uses it: at the top it would cost every command line
-# 0.2-0.4 s of start-up (issue 12), and most runs never call it.
 
 
 @dataclass(frozen=True)
@@ -169,81 +168,6 @@ def mesh(model: TrackModel, start: float, end: float, deck_length: float) -> Tra
         values[spring][approach] *= model.approach_stiffness_ratio
     rigid_ballast = on & model.ballasted & model.ballast_moves_with_deck
     return TrackMesh(model, x, on, on & model.slab_on_deck, np.full(x.size, model.rail_mass * s), rigid_ballast, **values)
-
-
-def static_deflection(track: TrackMesh, wheel_x: np.ndarray, wheel_loads: np.ndarray) -> np.ndarray:
-    """Track DOFs (rail, second, third level: 3 n) under static wheel loads on rigid ground [m].
-
-    The stiffness of the time integration: cubic Hermite beam elements between the supports (their
-    rotations condensed there, kept here as unknowns: the same solution) and the layer springs.
-    Ballast that moves with the deck stands on the (rigid) ground here.
-    """
-    from eurocheck.bridges.fe_beam import element_matrices
-
-    m = track.model
-    n = track.n
-    s = m.spacing
-    rows, cols, vals = [], [], []
-
-    def add(i, j, v):
-        rows.append(i)
-        cols.append(j)
-        vals.append(v)
-
-    # DOFs: w rail 0..n-1, level 2 n..2n-1, level 3 2n..3n-1, rail rotations 3n.., slab rotations 4n..
-    for level, EI in ((0, m.rail_bending_stiffness), (1, m.slab_bending_stiffness)):
-        if EI == 0:
-            for j in range(n):
-                add((3 + level) * n + j, (3 + level) * n + j, 1.0)  # unused rotations
-            continue
-        k, _ = element_matrices(EI, 1.0, s)
-        for e in range(n - 1):
-            dofs = [level * n + e, (3 + level) * n + e, level * n + e + 1, (3 + level) * n + e + 1]
-            for a_, p in enumerate(dofs):
-                for b_, q in enumerate(dofs):
-                    add(p, q, k[a_, b_])
-
-    def spring(a, b, k):
-        add(a, a, k)
-        if b is not None:
-            add(b, b, k)
-            add(a, b, -k)
-            add(b, a, -k)
-
-    for j in range(n):
-        spring(j, n + j, track.k1[j])
-        if m.ballasted and not track.rigid_ballast[j]:
-            spring(n + j, 2 * n + j, track.k2[j])
-            spring(2 * n + j, None, track.k3[j])
-        else:
-            spring(n + j, None, track.k2[j])
-            add(2 * n + j, 2 * n + j, 1.0)  # unused or grounded third level
-    import scipy.sparse
-    import scipy.sparse.linalg
-
-    K = scipy.sparse.csr_matrix((vals, (rows, cols)), shape=(5 * n, 5 * n))
-    f = np.zeros(5 * n)
-    for x, Q in zip(wheel_x, wheel_loads):
-        i, weights = _element(track, x)
-        for dof, w in zip((i, 3 * n + i, i + 1, 3 * n + i + 1), weights):
-            f[dof] += Q * w  # work-equivalent forces and moments
-    solution = scipy.sparse.linalg.spsolve(K.tocsc(), f)
-    return solution[: 3 * n], solution[3 * n : 4 * n]
-
-
-def _element(track: TrackMesh, x: float) -> tuple[int, tuple[float, float, float, float]]:
-    """The rail element holding x and the Hermite weights of (w_i, theta_i, w_i+1, theta_i+1)."""
-    h = track.model.spacing
-    i = int(np.clip(np.floor((x - track.x[0]) / h), 0, track.n - 2))
-    xi = (x - track.x[0]) / h - i
-    x2, x3 = xi * xi, xi**3
-    return i, (1 - 3 * x2 + 2 * x3, h * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, h * (x3 - x2))
-
-
-def rail_height(track: TrackMesh, z_rail: np.ndarray, theta: np.ndarray, x: float) -> float:
-    """Rail deflection at x by Hermite interpolation of the nodal deflections and rotations [m]."""
-    i, (a, b, c, d) = _element(track, x)
-    return float(a * z_rail[i] + b * theta[i] + c * z_rail[i + 1] + d * theta[i + 1])
 
 
 #: Time step times the Gershgorin bound on the highest circular frequency. Zhai's scheme with

@@ -209,7 +209,7 @@ def _support_springs(track: Track3D, damping: bool = False) -> list:
     for i in range(2):
         sleeper, block = row(SLEEPER_LEFT + i), row(BALLAST_LEFT + i)
         parts += [_springs(row(R_Z_LEFT + i), sleeper, v), _springs(row(R_Y_LEFT + i), row(SLEEPER_LATERAL), lateral)]
-        # ballast that moves with the deck stands on the (rigid) ground here, as in track.static_deflection
+        # ballast that moves with the deck stands on the (rigid) ground here (the deck is at rest)
         parts += [_springs(sleeper[loose], block[loose], ballast[loose]), _springs(block[loose], None, lowest[loose])]
         parts += [_springs(sleeper[rigid], None, ballast[rigid]), (block[rigid], block[rigid], np.full(int(rigid.sum()), 0.0 if damping else 1.0))]
     return parts
