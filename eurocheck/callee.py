@@ -4,8 +4,10 @@ numba counts references to every array a compiled function receives: it incremen
 each array argument on entry and decrements it on return, with atomic instructions, and its
 pruning pass leaves them in functions with loops and branches. A helper that takes a dozen arrays
 and runs for every wheel at every step pays for these more than for some of its arithmetic: in
-`benchmarks/ttbi_one_path.py`'s crossing through the 3D kernel on rigid rails (46 wheelsets, a
-vertical-plane train) they took 35 % of the CPU time (1.77 -> 1.15 s, the same bits).
+the vertical-plane crossing through the 3D kernel on rigid rails (HSLM-A3, 46 wheelsets, over the
+D5.1 25 m bridge at 390 km/h; measured with benchmarks/ttbi_one_path.py, since removed: that
+crossing is now `simulate.crossing` itself) they took 35 % of the CPU time (1.77 -> 1.15 s, the
+same bits).
 
 `_nrt=False` compiles a helper without numba's runtime, so without that counting. It is a
 private numba option (numba uses it for its own sort and string helpers); tests/test_callee.py
@@ -33,7 +35,7 @@ callable_callee = numba.njit(cache=True, _nrt=False)
 #: argument list (LLVM leaves a large helper a call, its arrays passed and reloaded at every
 #: call). `_kernel3d._wheel_contact` and `_creep` so inlined, against both plain callees, in one
 #: process, the runs interleaved (5 each, least and median CPU time), the same bits:
-#: `benchmarks/ttbi_one_path.py`'s crossing on rigid rails (flat treads, no creep) 0.68 and
+#: the vertical-plane crossing above (flat treads, no creep) 0.68 and
 #: 0.73 s -> 0.51 and 0.53 s; a crossing of examples/d51-slab-25m-3d (cone, creep) 2.32 and
 #: 3.85 s -> 2.07 and 2.62 s. numba inlines only calls of at most 30 arguments (CPython passes
 #: more as *args, which numba cannot inline).

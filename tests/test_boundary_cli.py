@@ -78,7 +78,7 @@ def test_ctrl_c_inside_compiled_code_exits_130(write_toml, monkeypatch):
         try:
             raise KeyboardInterrupt
         except KeyboardInterrupt as interrupt:
-            raise SystemError("CPUDispatcher(<function integrate_track>) returned a result with an exception set") from interrupt
+            raise SystemError("CPUDispatcher(<function integrate3d_track>) returned a result with an exception set") from interrupt
 
     monkeypatch.setattr(analysis, "run", run)
     run_ = CliRunner().invoke(check, [str(write_toml(MINIMAL)), "--no-pdf"])

@@ -101,7 +101,7 @@ def test_track_alone_reproduces_the_vertical_plane_track_model(case):
     the 3D HSLM-A3's wheelset loads equal the vertical-plane model's on the ballastless track
     (simulate.crossing, D5.1 track, seed 002 Tables 2-4) to 1e-9: the vertical-plane train (bounce
     and pitch only, both wheels of a wheelset mirrored) and the 3D train with its lateral, roll and
-    yaw freedoms at rest on the same two-rail track. (Until commit 6852a13 the reference was the
+    yaw freedoms at rest on the same two-rail track. (Until commit 3ad4e82 the reference was the
     vertical model's own whole-track kernel, which this comparison matched to 1e-9 too.)"""
     reference, _, wheelset = flat_tread_runs(case, ballastless_d51(), APPROACH, 0.3)
     assert np.abs(wheelset - reference.wheel_forces).max() < 1e-9 * reference.wheel_forces.max()
@@ -231,8 +231,10 @@ def test_d51_crossing_on_the_two_rail_track_matches_the_vertical_plane_model(cas
     """Straight smooth track, HSLM-A3 at 390 km/h on the D5.1 25 m bridge, the ballastless track in
     both models: deck acceleration and displacement, carbody accelerations and the wheelset
     forces' extremes while on the deck within 0.5 % of the vertical-plane model's (issue 10,
-    validation: "the vertical results equal today's vertical-plane model within 0.5 %"); contact
-    hertz="vertical" (model3d.vertical_tread_constants). On the deck: the vertical model starts its
+    validation: "the vertical results equal today's vertical-plane model within 0.5 %"): the 3D
+    train, its lateral, roll and yaw freedoms in play, against the vertical-plane train in bounce
+    and pitch (since 3ad4e82 both through the same kernels); contact hertz="vertical"
+    (model3d.vertical_tread_constants). On the deck: the vertical model starts its
     track at rest, whose transient (up to 8 % of the wheel loads) has decayed there."""
     c, bridge, train = case
     model = ballastless_d51()

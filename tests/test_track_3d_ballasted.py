@@ -68,7 +68,7 @@ def test_track_alone_reproduces_the_vertical_plane_ballasted_track_over_the_deck
     displacement equal the vertical-plane model's on the ballasted track (simulate.crossing: the
     vertical-plane train, both wheels of a wheelset mirrored, on the same two-rail track) to 1e-9,
     with the ballast sprung on the deck (the preset) and with it moving with the deck (seed 003's
-    arrangement). (Until commit 6852a13 the reference was the vertical model's own whole-track
+    arrangement). (Until commit 3ad4e82 the reference was the vertical model's own whole-track
     kernel, which this comparison matched to 1e-9 too.)"""
     model = dataclasses.replace(ballasted_zhai(), ballast_moves_with_deck=with_deck)
     reference, result, wheelset = flat_tread_runs(case, model, APPROACH, 0.4)

@@ -13,8 +13,9 @@ from eurocheck.bridges.modal import spline_pieces
 from eurocheck.ttbi.crossing3d import Bridge3D, RailIrregularities, Vehicle3D, conical_contact, crossing3d, flat_contact, from_vertical, time_step_3d
 from eurocheck.ttbi.errors3d import TTBI3DError
 from eurocheck.ttbi.states3d import static_state_3d, static_wheel_loads
-from eurocheck.ttbi.simulate import WHEEL_RADIUS, crossing, hertz_constant, static_state
+from eurocheck.ttbi.simulate import WHEEL_RADIUS, crossing, hertz_constant, static_state, time_step_for
 from eurocheck.ttbi.sweep import profiles
+from eurocheck.ttbi.track import ballasted_zhai, ballastless_d51
 from eurocheck.ttbi.vehicles import G, sprung_mass_train
 
 C_H = hertz_constant(WHEEL_RADIUS)  # [N/m^1.5]
@@ -173,6 +174,47 @@ def test_vertical_plane_crossing_keeps_the_vertical_kernels_numbers(rigid, deck_
     assert (result.wheel_forces.max(), result.wheel_forces.min()) == pytest.approx(wheel_force_range, rel=1e-12)
     assert np.abs(result.carbody_acceleration).max() == pytest.approx(carbody_acceleration, rel=1e-12)
     assert result.time.size == (1957 if rigid else 2193) and not result.lift_off_steps.any()
+
+
+@pytest.mark.parametrize(
+    "track, deck_acceleration, wheel_force_range, carbody_acceleration",
+    [
+        (ballastless_d51, (0.4990788612252072, 0.5058938810823672), (245173.97461099946, 113315.85413865646), 1.3531760537747195),
+        (ballasted_zhai, (0.5827608679737439, 0.5173516284635461), (239044.32251765506, 121516.56845165273), 1.3211317952201986),
+    ],
+    ids=["ballastless", "ballasted"],
+)
+def test_vertical_plane_crossing_on_a_track_keeps_the_vertical_track_kernels_numbers(track, deck_acceleration, wheel_force_range, carbody_acceleration):
+    """On the D5.1 slab track and the Zhai ballasted track the vertical-plane crossing, now the
+    two-rail track kernel with the lateral rows at rest and each rail half the track's values,
+    gives the numbers of the vertical track kernel it replaced (`_track_kernel.integrate_track`,
+    removed after commit eac4c72, which computed the values below, its whole-track rail on the
+    same supports) within 1e-12: two sprung masses of 17 t on 1.8 t wheels, the D5.1 25 m
+    bridge's 3 modes, a D5.1 alert-limit realisation (seed 1), 90 m/s, 30 m approaches. The two
+    kernels differ in the order of their sums (5e-14 of the largest force)."""
+    bridge = continuous_bridge((25.0,), (Section(0.0, 25.0, 152e9, 33_100.0),), 0.01, n_modes=3)
+    vehicle = sprung_mass_train("test", 17_000.0, 1.2e6, 2e4, 1800.0, np.array([0.0, 3.0, 20.0, 23.0]))
+    (profile,), _, _ = profiles("d51-alert-limit", 1, 1, -30.0, 120.0)
+    result = crossing(bridge, vehicle, 90.0, [12.5, 6.0], profile, 30.0, track=track())
+    assert np.abs(result.deck_acceleration).max(axis=1) == pytest.approx(deck_acceleration, rel=1e-12)
+    assert (result.wheel_forces.max(), result.wheel_forces.min()) == pytest.approx(wheel_force_range, rel=1e-12)
+    assert np.abs(result.carbody_acceleration).max() == pytest.approx(carbody_acceleration, rel=1e-12)
+    assert result.time.size == 2822 and not result.lift_off_steps.any()
+
+
+@pytest.mark.parametrize("wheel_mass", [1800.0, 1.0])
+def test_rigid_contacts_step_leaves_out_the_wheelsets_the_rails_hold(wheel_mass):
+    """With rigid contact the 3D step rule (crossing3d.time_step_3d) takes the suspension of the
+    free DOFs only, as the vertical rule does (simulate.time_step_for): a wheel of 1 kg under its
+    17 t mass (1.2 MN/m) would set 0.14 ms, 3.5 times below the 0.5 ms the sprung mass allows, if
+    its bounce counted; with Hertz contact the two rules agree as well."""
+    bridge = continuous_bridge((25.0,), (Section(0.0, 25.0, 152e9, 33_100.0),), 0.01, n_modes=3)
+    vehicle = sprung_mass_train("test", 17_000.0, 1.2e6, 2e4, wheel_mass, np.array([0.0, 3.0]))
+    Q0 = np.repeat(vehicle.static_wheel_loads() / 2, 2)
+    args = (from_vertical(vehicle, B0, WHEEL_RADIUS), flat_contact(C_H / 2, WHEEL_RADIUS), 90.0, Q0)
+    assert time_step_3d(*args, rigid=True) == pytest.approx(time_step_for(bridge, vehicle, True), rel=1e-12)
+    if wheel_mass > 100.0:
+        assert time_step_3d(*args) == pytest.approx(time_step_for(bridge, vehicle, False), rel=1e-12)
 
 
 def test_rigid_contact_refuses_what_it_does_not_hold():

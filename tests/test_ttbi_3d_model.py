@@ -104,8 +104,8 @@ def test_alert_limit_crossing_gives_finite_plausible_running_safety(alert):
 def test_smooth_track_symmetric_vehicle_matches_the_vertical_plane_crossing(case):
     """Straight smooth track, the symmetric HSLM-A3 and the D5.1 bridge (lateral and torsion modes
     present): every lateral output is zero to round-off and the vertical maxima equal the
-    vertical-plane crossing's (eurocheck.ttbi.simulate.crossing) within 0.5 % at 390 km/h (issue
-    10, validation). Contact matched with hertz="vertical": each of the two treads carries half the
+    vertical-plane crossing's (eurocheck.ttbi.simulate.crossing: the train in bounce and pitch only,
+    through the same kernels since 6852a13) within 0.5 % at 390 km/h (issue 10, validation). Contact matched with hertz="vertical": each of the two treads carries half the
     vertical model's one-per-wheelset force at the same approach (model3d.vertical_tread_constants)."""
     c, bridge, train = case
     setup = with_irregularities(setup_3d(train, bridge, WheelRailSpec(hertz="vertical"), None, c.output_points, APPROACH), None)

@@ -72,8 +72,8 @@ def test_modal_propagator_matches_the_matrix_exponential_mode_by_mode():
 
 
 def test_a_vehicle_crosses_the_same_way_however_often_it_is_reused():
-    """The vehicle's matrices and the static track are computed once per vehicle object and
-    reused (the kernel writes into its state arrays): a second crossing with the same object, and
+    """The vehicle's matrices and its 3D form are computed once per vehicle object and reused
+    (the kernel writes into its state arrays): a second crossing with the same object, and
     one with an equal but new object, give the first crossing's numbers bit for bit."""
     bridge = continuous_bridge((15.0,), (Section(0.0, 15.0, 2e10, 12_000.0),), 0.02, n_modes=3)
     car = shinkansen_s300(1)

@@ -259,7 +259,7 @@ def _contact_forces(front, speed, lateral, mirrored, q, qd, u, ud, force_v, ws_o
         centre = 0.0
         _rails_at(irr, irr_x0, irr_dx, x, rail)
         for i in range(2):
-            if mirrored and i == RIGHT:  # `work` holds the left wheel's contact, the rails are level
+            if mirrored and i == RIGHT:  # `work` holds the left wheel's contact, both rails are equal
                 centre += 0.5 * rail[Y_LEFT]
                 _take_wheel_forces(work, 2 * j + i, dof_z, dof_y, dof_roll, dof_yaw, Y, Q, flange, touching, force_v)
                 continue
@@ -370,7 +370,10 @@ def integrate3d(
     """Integrate from the given state (modified in place). coefficients (4, n_pieces, 4, n_modes):
     vertical shape at the left rail, at the right rail, lateral shape at the left rail, at the
     right rail (y right positive); `lateral` False skips the lateral shapes; `mirrored`: each
-    right wheel meets what its left wheel meets (`_contact_forces`). ws_dof (n_ws, 4): DOF
+    right wheel meets what its left wheel meets (`_contact_forces`), so that only the left rail's
+    vertical shape is evaluated and the right wheel takes the left wheel's contact and rails: only
+    as `crossing3d.sides_mirror` allows it (`lateral` False, both rails' shapes and
+    irregularities equal, no roll or yaw DOF, flat treads, straight track). ws_dof (n_ws, 4): DOF
     of each wheelset's y, z, roll, yaw (-1 absent; z required). Contact tables e, gamma, radius
     (2 sides, n_points, n_grid) on the grid y0 + dy i; c_h, k11.. (2, n_points). irr (4, n):
     irregularities (Z_LEFT, Z_RIGHT, Y_LEFT, Y_RIGHT) on x0 + dx i. curvature: 1 / R [1/m] of a

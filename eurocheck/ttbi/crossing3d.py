@@ -244,13 +244,14 @@ def conical_contact(conicity: float, r0: float, c_h: float, k11: float, k22: flo
     return ContactTables(float(y[0]), float(y[1] - y[0]), e, gamma, radius, full(c_h), full(k11), full(k22), full(k23), full(k33), float(mu))
 
 
-def time_step_3d(vehicle: Vehicle3D, contact: ContactTables, speed: float, Q0: np.ndarray) -> float:
-    """The step rule of the module docstring [s]."""
+def time_step_3d(vehicle: Vehicle3D, contact: ContactTables, speed: float, Q0: np.ndarray, rigid: bool = False) -> float:
+    """The step rule of the module docstring [s]; with `rigid` contact the wheelsets' bounce, set by
+    the rails, and the contact set no limit."""
     m = vehicle.mass
     k_diag = vehicle.stiffness.diagonal().copy()
     c_diag = vehicle.damping.diagonal().copy()
     steepest = np.nanmax(np.abs(np.where(np.isnan(contact.e), np.nan, contact.gamma)))
-    for j, (dy, dz, droll, dyaw) in enumerate(vehicle.wheelset_dofs):
+    for j, (dy, dz, droll, dyaw) in enumerate(vehicle.wheelset_dofs if not rigid else ()):
         for i in range(2):
             N = max(Q0[2 * j + i], 1.0)
             k_n = 1.5 * np.max(contact.c_h[i]) ** (2 / 3) * N ** (1 / 3)
@@ -265,9 +266,12 @@ def time_step_3d(vehicle: Vehicle3D, contact: ContactTables, speed: float, Q0: n
                 c_diag[dy] += f22 / speed
             if dyaw >= 0:
                 c_diag[dyaw] += f11 * vehicle.b0[j] ** 2 / speed
-    omega = float(np.sqrt(np.max(k_diag / m)))
+    free = np.ones(m.size, dtype=bool)
+    if rigid:
+        free[vehicle.wheelset_dofs[:, 1]] = False
+    omega = float(np.sqrt(np.max(k_diag[free] / m[free], initial=0.0)))
     dt = min(MAX_STEP, STEP_FRACTION * 2 * np.pi / omega) if omega > 0 else MAX_STEP
-    rate = float(np.max(c_diag / m))
+    rate = float(np.max(c_diag[free] / m[free], initial=0.0))
     return min(dt, DAMPING_FRACTION / rate) if rate > 0 else dt
 
 
@@ -371,7 +375,7 @@ def crossing3d(
         u, ud = (np.array(state, dtype=float) for state in initial_state)
     if track is not None:
         return _crossing_on_track(bridge, vehicle, contact, speed, points, irregularities, approach, time_step, out_every, duration, u, ud, Q0, gravity, curvature, track, initial_state is None, track_moving_start)
-    dt = time_step if time_step is not None else time_step_3d(vehicle, flat_contact(0.0, float(vehicle.r0[0])) if rigid else contact, speed, Q0)
+    dt = time_step if time_step is not None else time_step_3d(vehicle, contact, speed, Q0, rigid)
     route = 2 * approach + bridge.deck_length + vehicle.length
     n_steps = int(np.ceil((route / speed if duration is None else duration) / dt))
     stride = out_every if out_every is not None else max(1, int(np.floor(1.0 / (2000.0 * dt))))

@@ -22,7 +22,6 @@ import weakref
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.interpolate
 
 from eurocheck.bridges.modal import ModalBridge
 from eurocheck.ttbi.errors3d import TTBIError
@@ -61,11 +60,6 @@ class Profile:
     x0: float
     dx: float
     r: np.ndarray
-
-    def derivatives(self) -> tuple[np.ndarray, np.ndarray]:
-        x = self.x0 + self.dx * np.arange(self.r.size)
-        spline = scipy.interpolate.CubicSpline(x, self.r)
-        return spline(x, 1), spline(x, 2)
 
 
 @dataclass(frozen=True)
