@@ -94,7 +94,7 @@ def _unplaced_user_error(exc: Exception, source: Path | None) -> str | None:
         from eurocheck.checks.expressions import ExpressionError, OutOfRange
         from eurocheck.checks.rules import RuleFileError
         from eurocheck.solver.moving_load import MovingLoadError
-        from eurocheck.ttbi.simulate import TTBIError
+        from eurocheck.ttbi.errors3d import TTBIError
         from eurocheck.units import QuantityError
     except Exception:  # noqa: BLE001 - the package itself is broken: an internal error
         return None

@@ -16,6 +16,7 @@ so that the start adds no transient and every wheel meets the profile the same d
 the deck; a track starts at rest under the static wheel loads. The step is this model's own
 (`time_step_for`, on a track also `track.stable_time_step`).
 """
+
 from __future__ import annotations
 
 import weakref
@@ -24,8 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from eurocheck.bridges.modal import ModalBridge
-from eurocheck.ttbi.errors3d import TTBIError
 from eurocheck.ttbi.crossing3d import Bridge3D, RailIrregularities, Vehicle3D, crossing3d, flat_contact, from_vertical
+from eurocheck.ttbi.errors3d import TTBIError
 from eurocheck.ttbi.irregularity import FADE_IN, smoothstep
 from eurocheck.ttbi.track import TrackModel, stable_time_step
 from eurocheck.ttbi.track import mesh as track_mesh
@@ -210,16 +211,14 @@ def faded_profile(x: np.ndarray, r: np.ndarray) -> Profile:
     return Profile(float(x[0]), float(x[1] - x[0]), r * smoothstep((x - x[0]) / FADE_IN))
 
 
-#: Track beyond the extreme wheel positions, so that the rail's free ends stay far from every wheel [m].
-TRACK_MARGIN = 20.0
-
-
 def _crossing_on_track(bridge, vehicle, speed, points, profile, approach, time_step, out_every, model: TrackModel, duration=None) -> CrossingResult:
     """The crossing on the layered track: the 3D model's two-rail track (`track3d`) under the
     vertical-plane vehicle, its lateral rows at rest, started at rest under the static wheel loads
     (the vertical model's start; `crossing3d`'s track_moving_start), at the vertical model's step:
     its rule and the stability limit of the track (`stable_time_step`, on the same mesh)."""
     if time_step is None:
+        from eurocheck.ttbi.track3d import TRACK_MARGIN  # (the track3d mesh's span: the same nodes)
+
         route = 2 * approach + bridge.deck_length + vehicle.length
         track = track_mesh(model, -approach - vehicle.length - TRACK_MARGIN, -approach + route + TRACK_MARGIN, bridge.deck_length)
         k_contact = float(1.5 * hertz_constant(WHEEL_RADIUS) ** (2 / 3) * np.max(_vehicle_constants(vehicle)[3]) ** (1 / 3))

@@ -53,7 +53,7 @@ from eurocheck.ttbi.track import STABILITY_FACTOR, TrackMesh, TrackModel, mesh
 #: agree within 0.2 %; at 0.25 the creep of the 35 kg rail node set a step 3.4 x the vertical model's.
 RAIL_DAMPING_FRACTION = 0.5
 
-#: Track beyond the extreme wheel positions [m] (as simulate.TRACK_MARGIN): the rails' free ends far from every wheel.
+#: Track beyond the extreme wheel positions [m]: the rails' free ends far from every wheel.
 TRACK_MARGIN = 20.0
 
 
