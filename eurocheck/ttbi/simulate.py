@@ -230,41 +230,34 @@ def _crossing_on_track(bridge, vehicle, speed, points, profile, approach, time_s
     return _vertical_result(result, vehicle)
 
 
-#: What `_vehicle_constants` computed, by id of the vehicle object: (a weak
-#: reference to it, {key: arrays}); an entry goes when its vehicle does.
+#: What was computed per vehicle object (`_computed`), by its id: (a weak reference to it,
+#: {key: value}); an entry goes when its vehicle does.
 _PER_VEHICLE: dict[int, tuple[weakref.ref, dict]] = {}
 
 
-def _remembered(vehicle: VehicleTrain, key, compute) -> tuple:
-    """compute() once per vehicle object and key, copies of its arrays every time (the kernels
-    write into some of them): a sweep's crossings of one vehicle all need the same ones."""
+def _computed(vehicle: VehicleTrain, key, compute):
+    """compute() once per vehicle object and key: a sweep's crossings of one vehicle all need the same."""
     held = _PER_VEHICLE.get(id(vehicle))
     if held is None or held[0]() is not vehicle:
         forget = lambda _, k=id(vehicle): _PER_VEHICLE.pop(k, None)  # noqa: E731
         held = _PER_VEHICLE[id(vehicle)] = (weakref.ref(vehicle, forget), {})
     if key not in held[1]:
         held[1][key] = compute()
-    return tuple(np.array(a, copy=True) for a in held[1][key])
+    return held[1][key]
 
 
 def _vehicle_constants(vehicle: VehicleTrain) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """The vehicle's mass and stiffness matrices, gravity forces and static wheel loads [SI]."""
+    """The vehicle's mass and stiffness matrices, gravity forces and static wheel loads [SI]:
+    copies every time (callers may write into them)."""
 
     def compute():
         mass, K, _ = vehicle.matrices()
         return mass, K, vehicle.gravity(), vehicle.static_wheel_loads()
 
-    return _remembered(vehicle, "constants", compute)
+    return tuple(np.array(a, copy=True) for a in _computed(vehicle, "constants", compute))
 
 
 def _vehicle_3d(vehicle: VehicleTrain) -> Vehicle3D:
-    """The vehicle as the 3D model's (`crossing3d.from_vertical`), once per vehicle object."""
-    held = _PER_VEHICLE_3D.get(id(vehicle))
-    if held is None or held[0]() is not vehicle:
-        forget = lambda _, k=id(vehicle): _PER_VEHICLE_3D.pop(k, None)  # noqa: E731
-        held = _PER_VEHICLE_3D[id(vehicle)] = (weakref.ref(vehicle, forget), from_vertical(vehicle, RAIL_HALF_SPACING, WHEEL_RADIUS))
-    return held[1]
-
-
-#: `_vehicle_3d`'s vehicles, by id of the vertical-plane vehicle (its arrays are read, never written, by crossing3d)
-_PER_VEHICLE_3D: dict[int, tuple[weakref.ref, Vehicle3D]] = {}
+    """The vehicle as the 3D model's (`crossing3d.from_vertical`), once per vehicle object (crossing3d
+    reads its arrays, never writes them)."""
+    return _computed(vehicle, "3d", lambda: from_vertical(vehicle, RAIL_HALF_SPACING, WHEEL_RADIUS))
